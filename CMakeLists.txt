@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(etde VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Real-time elbow and T-junction detection and estimation for PIGs")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(ETDE_WERROR "Treat warnings as errors" OFF)
+option(ETDE_BUILD_TESTS "Build the tests" ON)
+
+# Every project target links this for the warning set (-Werror in CI via tools/etde test).
+add_library(etde_warnings INTERFACE)
+target_compile_options(etde_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${ETDE_WERROR}>:-Werror>)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+
+if(ETDE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(tools)
+add_subdirectory(idl)
+add_subdirectory(components)
+if(ETDE_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# Thin executables: DDS in, core call, DDS out.

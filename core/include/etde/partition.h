@@ -1,0 +1,25 @@
+// Partition of the ETDE band into the elbow and tee work items (§4.2, §5 "extracts and sends
+// the points to EDE and TDE").
+#pragma once
+
+#include "etde/frame.h"
+#include "etde/params.h"
+#include "etde/pipe_pose.h"
+#include "etde/work_items.h"
+
+namespace etde {
+
+class EtdePartitioner {
+ public:
+  explicit EtdePartitioner(const Params& params);
+  // Reserve the capacity of work items that will be filled by Partition (call once).
+  void ReserveWorkItems(ElbowWorkItem& elbow, TeeWorkItem& tee) const;
+  // Fills both work items from `frame` under trusted `pose`. Allocation-free.
+  void Partition(const Frame& frame, const PoseResult& pose, ElbowWorkItem& elbow,
+                 TeeWorkItem& tee) const;
+
+ private:
+  Params params_;
+};
+
+}  // namespace etde

@@ -1,0 +1,21 @@
+// TDE: tee detection (§4.2 outer-annulus coverage) and estimation (§4.4): θ_T, r_B, Δx_T, l_T.
+#pragma once
+
+#include "etde/estimates.h"
+#include "etde/params.h"
+#include "etde/work_items.h"
+
+namespace etde {
+
+class TeeEstimator {
+ public:
+  explicit TeeEstimator(const Params& params);
+  // Allocation-free; the result stays valid until the next call.
+  const TeeEstimate& Process(const TeeWorkItem& item);
+
+ private:
+  Params params_;
+  TeeEstimate result_;
+};
+
+}  // namespace etde

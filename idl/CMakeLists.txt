@@ -1,0 +1,1 @@
+# Wire types (IDL) for the components; see issue "DDS component service".

@@ -1,0 +1,11 @@
+# etde_add_test(NAME SOURCES a.cc b.cc LIBS lib1 lib2 [LABELS l])
+function(etde_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main etde_warnings)
+  target_compile_definitions(${name} PRIVATE ETDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(io)

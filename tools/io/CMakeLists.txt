@@ -1,0 +1,1 @@
+# etde_io: recordings (PCL) and configuration (yaml-cpp).

@@ -1,1 +1,28 @@
-# Thin executables: DDS in, core call, DDS out.
+# Thin executables: DDS in, core call, DDS out. etde_dds: what they share (options, QoS table,
+# participant, health, signals, core <-> wire conversions).
+find_package(CycloneDDS REQUIRED)
+add_library(etde_dds
+  common/src/qos.cc
+  common/src/participant.cc
+  common/src/signals.cc
+  common/src/options.cc
+  common/src/health.cc
+  common/src/convert.cc
+  common/src/reader_waitset.cc
+  common/src/report_assembler.cc
+  common/src/loopback_config.cc
+)
+target_include_directories(etde_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
+target_link_libraries(etde_dds PUBLIC etde_idl CycloneDDS::ddsc etde_core etde_io
+                      PRIVATE CLI11::CLI11 etde_warnings)
+
+# One thin executable per process of the paper's split (§5, Fig. 14) plus ingest and monitor.
+function(etde_component name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE etde_dds CLI11::CLI11 etde_warnings ${ARGN})
+endfunction()
+etde_component(etde-elbow elbow/elbow_main.cc)
+etde_component(etde-tee tee/tee_main.cc)
+etde_component(etde-pose pose/pose_main.cc)
+etde_component(etde-camera camera/camera_main.cc etde_sim)
+etde_component(etde-monitor monitor/monitor_main.cc etde_report_json nlohmann_json::nlohmann_json)

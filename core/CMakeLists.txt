@@ -2,6 +2,21 @@
 add_library(etde_core
   src/params.cc
   src/pipe_geometry.cc
+  src/band_sampling.cc
+  src/pose_fit.cc
+  src/pose_estimator.cc
+  src/scs_transform.cc
+  src/annulus_detector.cc
+  src/circle_fit.cc
+  src/circumcircle.cc
+  src/elbow_direction.cc
+  src/elbow_tangent.cc
+  src/elbow_length.cc
+  src/elbow_estimator.cc
+  src/tee_bands.cc
+  src/tee_estimator.cc
+  src/partition.cc
+  src/pipeline.cc
 )
 target_include_directories(etde_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(etde_core PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE etde_warnings)

@@ -24,7 +24,7 @@ void Visit(BandParams& p, ParamVisitor& v) {
 }
 
 void Visit(PoseParams& p, ParamVisitor& v) {
-  v.Integer("num_points", p.num_points, 6, 4096, "M: sampled points, M/2 per band (Table 4)");
+  v.Integer("num_points", p.num_points, 6, 256, "M: sampled points, M/2 per band (Table 4)");
   v.Real("band_thickness_m", p.band_thickness_m, 0.001, 1.0, "m", "δ_B (Table 4)");
   v.Enumeration("residual", p.residual, kPoseResidualNames,
                 "along_ray (unbiased range error) or canonical (ellipse equation)");
@@ -35,6 +35,10 @@ void Visit(PoseParams& p, ParamVisitor& v) {
   v.Real("outlier_threshold_m", p.outlier_threshold_m, 0.001, 1.0, "m",
          "points farther than this from the fitted cylinder are rejected");
   v.Integer("min_inliers", p.min_inliers, 6, 4096, "fewest inliers for a trusted fit");
+  v.Flag("weight_by_amplitude", p.weight_by_amplitude,
+         "along_ray: weight residuals by 1/σ, σ ∝ range²/cos(incidence) (ToF amplitude)");
+  v.AngleDeg("min_gravity_angle_deg", p.min_gravity_angle, 0.1, 89.0,
+             "gravity nearer than this to the pipe axis leaves roll to the previous frame");
 }
 
 void Visit(DetectionParams& p, ParamVisitor& v) {
@@ -43,23 +47,37 @@ void Visit(DetectionParams& p, ParamVisitor& v) {
   v.Integer("num_inner_annuli", p.num_inner_annuli, 1, 100, "annuli inside the wall");
   v.Integer("num_outer_annuli", p.num_outer_annuli, 1, 100, "annuli outside the wall");
   v.Integer("min_points_per_annulus", p.min_points_per_annulus, 1, 1000000,
-            "points that make an annulus occupied");
+            "points that make an annulus occupied, counted at N_p = 1 (divided by N_p)");
   v.Integer("min_inner_annuli", p.min_inner_annuli, 1, 100, "occupied inner annuli for an elbow");
   v.Integer("min_outer_annuli", p.min_outer_annuli, 1, 100, "occupied outer annuli for a tee");
 }
 
 void Visit(ElbowParams& p, ParamVisitor& v) {
   v.Real("pipe_radius_m", p.pipe_radius_m, 0.01, 5.0, "m", "r_E (Table 4)");
+  v.Enumeration("pipe_radius_source", p.pipe_radius_source, kPipeRadiusSourceNames,
+                "r_E from the pose fit (measured) or pipe_radius_m (fixed)");
+  v.Enumeration("direction_feature", p.direction_feature, kDirectionFeatureNames,
+                "X-band centre for θ_E: circle_centre (fit) or centroid (the paper, §4.3.1)");
   v.Real("xband_width_m", p.xband_width_m, 0.001, 1.0, "m", "δ_xE (Table 4)");
   v.Real("plane_distance_m", p.plane_distance_m, 0.001, 1.0, "m", "δ_dE (Table 4)");
   v.Real("yband_width_m", p.yband_width_m, 0.001, 1.0, "m", "Y-band width for the tangent");
+  v.Real("tangent_window_m", p.tangent_window_m, 0.0, 1.0, "m",
+         "Y-band centroids used up to this far past the pipe axis (§4.3.2)");
+  v.Integer("min_tangent_bands", p.min_tangent_bands, 3, 1000,
+            "Y-band centroids needed for the tangent (§4.3.2)");
   v.Real("deviation_threshold_m", p.deviation_threshold_m, 0.001, 1.0, "m", "ΔR_E (§4.3.4)");
-  v.Integer("min_points_per_band", p.min_points_per_band, 1, 100000, "points for a centroid");
+  v.Integer("min_points_per_band", p.min_points_per_band, 1, 100000,
+            "points for a centroid (after skipping)");
 }
 
 void Visit(TeeParams& p, ParamVisitor& v) {
   v.AngleDeg("cband_width_deg", p.cband_width, 0.5, 90.0, "δ_αT (Table 4)");
-  v.Integer("min_points_per_band", p.min_points_per_band, 1, 100000, "points for a C-band");
+  v.Integer("min_points_per_band", p.min_points_per_band, 1, 100000,
+            "points for an occupied C-band (after skipping)");
+  v.Enumeration("direction_feature", p.direction_feature, kTeeDirectionFeatureNames,
+                "θ_T: run_mean (weighted mean over the bright run) or peak_point (the paper)");
+  v.Real("cut_margin_m", p.cut_margin_m, 0.0, 1.0, "m",
+         "outer outliers this near bands.etde_far_m mean the branch is cut off: unknown");
 }
 
 template <typename Section>
@@ -70,6 +88,8 @@ void VisitSection(std::string_view name, Section& section, ParamVisitor& v) {
 }
 
 }  // namespace
+
+void VisitCameraParams(CameraParams& camera, ParamVisitor& v) { Visit(camera, v); }
 
 void VisitParams(Params& params, ParamVisitor& v) {
   VisitSection("camera", params.camera, v);

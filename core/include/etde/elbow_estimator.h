@@ -1,6 +1,10 @@
 // EDE: elbow detection (§4.2 inner-annulus coverage) and estimation (§4.3): θ_E, R_E, Δx_E, l_E.
 #pragma once
 
+#include "etde/annulus_detector.h"
+#include "etde/elbow_direction.h"
+#include "etde/elbow_length.h"
+#include "etde/elbow_tangent.h"
 #include "etde/estimates.h"
 #include "etde/params.h"
 #include "etde/work_items.h"
@@ -15,6 +19,10 @@ class ElbowEstimator {
 
  private:
   Params params_;
+  AnnulusDetector detector_;
+  ElbowDirectionEstimator direction_;
+  ElbowTangentEstimator tangent_;
+  ElbowLengthEstimator length_;
   ElbowEstimate result_;
 };
 

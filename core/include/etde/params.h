@@ -45,34 +45,71 @@ struct PoseParams {
   double max_diameter_m = 2.0;
   double max_ovality = 0.1;       // (D_max - D_min) / D_max above this is implausible
   double outlier_threshold_m = 0.03;  // points farther than this from the model are rejected
-  int min_inliers = 16;           // fewer inliers than this and the fit is not trusted
+  // Fewer inliers than this and the fit is not trusted. M/2: a model explaining fewer than half
+  // of the cells has likely fitted wrong points (measured: wrong fits ≤ 30 of 64, good ≥ 45).
+  int min_inliers = 32;
+  // along_ray only: weight each residual by the inverse of its expected range noise,
+  // σ ∝ range²/cos(incidence) (the ToF amplitude model, reference.md), so the fit is maximum-
+  // likelihood under range-dependent noise. The canonical residual is always unweighted.
+  bool weight_by_amplitude = true;
+  // Gravity closer than this to the pipe axis (vertical pipe): roll is unobservable from it.
+  double min_gravity_angle = DegToRad(10.0);
 };
 
 // §4.2: concentric annuli in the SCS Y-Z plane.
+// Point counts scale with the point skipping N_p, so the annulus threshold is given as the count
+// at full resolution (N_p = 1); the detector uses ceil(min_points_per_annulus / N_p), at least 1.
+// wall_margin_m: a straight-pipe wall point deviates radially by about σ_range·sin α (α ≤ 11° in
+// the 1.2–2.0 m band, so ≤ 0.2 σ_range) plus the pose error (a 0.1° axis error is 3.5 mm at
+// 2 m); 20 mm keeps a straight pipe with σ_range up to ~2 cm and ovality (modelled by the
+// fitted ellipse) free of outliers.
 struct DetectionParams {
   double annulus_width_m = 0.02;  // δ_r, Table 4
   double wall_margin_m = 0.02;    // band around the wall that counts as on-pipe (depth noise)
   int num_inner_annuli = 5;       // annuli inside the wall, r - margin - k δ_r
   int num_outer_annuli = 5;       // annuli outside the wall, r + margin + k δ_r
-  int min_points_per_annulus = 8; // an annulus "contains" the feature above this count
+  int min_points_per_annulus = 64;  // at N_p = 1: an annulus is occupied at ≥ this count / N_p
   int min_inner_annuli = 2;       // elbow when at least this many inner annuli are occupied
   int min_outer_annuli = 2;       // tee when at least this many outer annuli are occupied
 };
 
 // §4.3: elbow estimation.
+// Where r_E comes from: the pose fit's wall radius in the elbow direction (measured, default),
+// or the fixed pipe_radius_m (Table 4's 242.1 mm).
+enum class PipeRadiusSource { kMeasured = 0, kFixed = 1 };
+constexpr std::string_view kPipeRadiusSourceNames[] = {"measured", "fixed"};
+
+// What each X-band contributes to the direction (§4.3.1, see elbow_direction.h).
+enum class DirectionFeature { kCircleCentre = 0, kCentroid = 1 };
+constexpr std::string_view kDirectionFeatureNames[] = {"circle_centre", "centroid"};
+
 struct ElbowParams {
   double pipe_radius_m = 0.2421;       // r_E, Table 4 (nominal; the pose fit measures it)
+  PipeRadiusSource pipe_radius_source = PipeRadiusSource::kMeasured;
+  DirectionFeature direction_feature = DirectionFeature::kCircleCentre;
   double xband_width_m = 0.10;         // δ_xE, Table 4
   double plane_distance_m = 0.05;      // δ_dE, Table 4
   double yband_width_m = 0.02;         // Y-band width for the tangent (§4.3.2)
+  double tangent_window_m = 0.06;      // Y-band centroids up to this far past the axis (u > 0)
+  int min_tangent_bands = 4;           // centroids needed for the tangent's circle fit
   double deviation_threshold_m = 0.03; // ΔR_E, §4.3.4
-  int min_points_per_band = 5;
+  int min_points_per_band = 5;         // points for a centroid (after skipping)
 };
 
-// §4.4: tee estimation.
+// §4.4: tee estimation. θ_T (§4.4.1, see tee_estimator.cc): the intensity-weighted mean
+// direction of the outer outliers in the run of occupied C-bands around the brightest band
+// (run_mean, default), or the paper's single highest-intensity point (peak_point).
+enum class TeeDirectionFeature { kRunMean = 0, kPeakPoint = 1 };
+constexpr std::string_view kTeeDirectionFeatureNames[] = {"run_mean", "peak_point"};
+
 struct TeeParams {
   double cband_width = DegToRad(5.0);  // δ_αT, Table 4
-  int min_points_per_band = 3;
+  int min_points_per_band = 3;         // an occupied C-band (after skipping)
+  TeeDirectionFeature direction_feature = TeeDirectionFeature::kRunMean;
+  // The branch is cut off by the ETDE band's far end when at least an annulus threshold of
+  // outer outliers lies within this of it: its far wall is then missing and θ_T, r_B, Δx_T
+  // are unknown (detection stands).
+  double cut_margin_m = 0.01;
 };
 
 struct Params {
@@ -87,6 +124,8 @@ struct Params {
 
 // Describes every field of Params to `visitor` (keys as in config/etde.yaml).
 void VisitParams(Params& params, ParamVisitor& visitor);
+// Describes the camera section's fields alone (the simulator's scenarios reuse these keys).
+void VisitCameraParams(CameraParams& camera, ParamVisitor& visitor);
 
 // Cross-field checks a single field's range cannot express (e.g. pose_near < pose_far).
 // Returns an empty string when consistent, else a message naming the keys involved.

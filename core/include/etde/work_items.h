@@ -22,6 +22,9 @@ struct WorkItemHeader {
   std::uint64_t frame_index = 0;
   std::int64_t stamp_ns = 0;
   double odometer_m = 0.0;
+  // False when the frame's pose was not trusted: the points are then empty and EDE/TDE report
+  // "not detected" with every parameter unknown.
+  bool pose_ok = false;
   PipeSection pipe;
 };
 

@@ -1,0 +1,284 @@
+// etde-camera: frame ingest. Publishes ToF frames on etde/frame from the live simulator (a
+// scenario rendered at the camera rate) or from a recording (replayed at its recorded rate or a
+// fixed rate), optionally looping. On the PIG this is where the Helios2 driver plugs in.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "etde/dds/clock.h"
+#include "etde/dds/convert.h"
+#include "etde/dds/health.h"
+#include "etde/dds/options.h"
+#include "etde/dds/participant.h"
+#include "etde/dds/qos.h"
+#include "etde/dds/signals.h"
+#include "etde/io/errors.h"
+#include "etde/io/recording.h"
+#include "etde/sim/ground_truth_json.h"
+#include "etde/sim/scenario.h"
+#include "etde/sim/simulator.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace etde::dds;
+using etde::io::ConfigError;
+
+struct CameraOptions {
+  fs::path scenario;
+  std::vector<std::string> scenario_sets;
+  fs::path recording;
+  std::string point_frame = "camera";
+  std::uint64_t seed = 1;
+  std::optional<double> rate;
+  std::optional<double> from, to;
+  bool loop = false;
+  std::uint64_t count = 0;
+  std::uint64_t preload = 0;
+  fs::path truth;
+  std::string sensor_id;
+  int wait_readers = 1;
+  double wait_timeout_s = 30.0;
+};
+
+// Where frames come from: frame i of a finite sequence (a simulated run or a recording).
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  virtual std::uint64_t size() const = 0;
+  virtual double natural_rate_hz() const = 0;
+  // Fills frame i of the sequence as stream frame `index`; `truth_line` gets its ground truth
+  // JSON (empty when the source has none).
+  virtual void Get(std::uint64_t i, std::uint64_t index, etde::Frame& frame,
+                   std::string& truth_line) = 0;
+};
+
+class SimulatorSource : public FrameSource {
+ public:
+  SimulatorSource(const CameraOptions& o)
+      : scenario_(etde::sim::LoadScenario(o.scenario, o.scenario_sets)),
+        sim_(MakeSimulator(scenario_, o.seed)),
+        rate_(o.rate.value_or(scenario_.camera.rate_hz)),
+        from_(o.from.value_or(0.0)) {
+    const double to = o.to.value_or(sim_.run_length_m());
+    if (from_ < 0.0 || to > sim_.run_length_m() + 1e-9 || to < from_) {
+      throw ConfigError("--from/--to: need 0 <= from <= to <= " +
+                        std::to_string(sim_.run_length_m()) + " m (the run's length)");
+    }
+    count_ = sim_.FrameCount(rate_, from_, to);
+  }
+  std::uint64_t size() const override { return count_; }
+  double natural_rate_hz() const override { return scenario_.camera.rate_hz; }
+  void Get(std::uint64_t i, std::uint64_t index, etde::Frame& frame,
+           std::string& truth_line) override {
+    // The noise depends on (seed, index): a second loop renders fresh noise, and the ground
+    // truth carries the stream's frame index.
+    sim_.Render(sim_.StationOfFrame(i, rate_, from_), index, frame, truth_);
+    // A live camera stamps frames at capture.
+    frame.meta.stamp_ns = RealtimeNs();
+    frame.meta.has_stamp = true;
+    truth_line = etde::sim::GroundTruthJson(truth_);
+  }
+
+ private:
+  static etde::sim::Simulator MakeSimulator(const etde::sim::Scenario& s, std::uint64_t seed) {
+    try {
+      return etde::sim::Simulator(s, s.camera, seed);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(std::string("--scenario: ") + e.what());
+    }
+  }
+  etde::sim::Scenario scenario_;
+  etde::sim::Simulator sim_;
+  etde::sim::FrameTruth truth_;
+  double rate_;
+  double from_;
+  std::uint64_t count_ = 0;
+};
+
+class RecordingSource : public FrameSource {
+ public:
+  RecordingSource(const CameraOptions& o, double config_rate_hz)
+      : reader_(o.recording, etde::io::ParsePointFrame(o.point_frame)), rate_(config_rate_hz) {
+    if (reader_.size() == 0) throw etde::io::IoError(o.recording.string() + ": no frames");
+    // The recorded rate: median stamp difference, when every frame has a stamp.
+    std::vector<double> dt;
+    for (std::size_t i = 1; i < reader_.size(); ++i) {
+      if (!reader_.meta(i).has_stamp || !reader_.meta(i - 1).has_stamp) {
+        dt.clear();
+        break;
+      }
+      dt.push_back(static_cast<double>(reader_.meta(i).stamp_ns - reader_.meta(i - 1).stamp_ns));
+    }
+    if (!dt.empty()) {
+      std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
+      if (dt[dt.size() / 2] > 0) rate_ = 1e9 / dt[dt.size() / 2];
+    }
+  }
+  std::uint64_t size() const override { return reader_.size(); }
+  double natural_rate_hz() const override { return rate_; }
+  void Get(std::uint64_t i, std::uint64_t /*index*/, etde::Frame& frame,
+           std::string& truth_line) override {
+    reader_.Read(i, frame);
+    truth_line.clear();
+  }
+
+ private:
+  etde::io::RecordingReader reader_;
+  double rate_;
+};
+
+int RunCamera(const CommonOptions& common, const CameraOptions& o) {
+  const etde::Params params = common.LoadParams();
+  if (common.print_qos) {
+    PrintQosTable(FramePeriod(params));
+    return 0;
+  }
+  std::unique_ptr<FrameSource> source;
+  if (!o.scenario.empty()) {
+    source = std::make_unique<SimulatorSource>(o);
+  } else {
+    source = std::make_unique<RecordingSource>(o, params.camera.rate_hz);
+  }
+  const double rate = o.rate.value_or(source->natural_rate_hz());
+  if (!(rate > 0.0 && rate <= 1000.0)) throw ConfigError("--rate: must be in (0, 1000] Hz");
+  if (rate < params.camera.rate_hz * 0.999) {
+    std::fprintf(stderr,
+                 "etde-camera: warning: publishing at %.2f Hz, slower than camera.rate_hz = %.2f "
+                 "Hz: readers will count deadline misses (set camera.rate_hz with --set)\n",
+                 rate, params.camera.rate_hz);
+  }
+  std::ofstream truth_file;
+  if (!o.truth.empty()) {
+    truth_file.open(o.truth);
+    if (!truth_file) throw etde::io::IoError(o.truth.string() + ": cannot write the ground truth");
+  }
+  const std::string sensor_id =
+      o.sensor_id.empty() ? (o.scenario.empty() ? "recording" : "sim") : o.sensor_id;
+
+  // Preloaded frames are rendered or read once and then published from memory, cyclically.
+  std::vector<etde::Frame> cache;
+  std::vector<std::string> cache_truth;
+  if (o.preload > 0) {
+    const std::uint64_t n = std::min<std::uint64_t>(o.preload, source->size());
+    cache.resize(n);
+    cache_truth.resize(n);
+    for (std::uint64_t i = 0; i < n && !StopRequested(); ++i) {
+      source->Get(i, i, cache[i], cache_truth[i]);
+      std::fprintf(stderr, "\retde-camera: preloading %llu/%llu",
+                   static_cast<unsigned long long>(i + 1), static_cast<unsigned long long>(n));
+    }
+    std::fprintf(stderr, "\n");
+  }
+  const std::uint64_t run_frames = o.preload > 0 ? cache.size() : source->size();
+  const bool cyclic = o.loop || o.preload > 0;
+  const std::uint64_t total = o.count > 0 ? o.count : (cyclic ? UINT64_MAX : run_frames);
+  InstallStopHandlers();
+
+  Participant participant(common.Domain(), FramePeriod(params));
+  const dds_entity_t writer = participant.CreateWriter(Topic::kFrame);
+  HealthReporter health(participant, "camera");
+  health.Watch(writer, false, "frames");
+  if (o.wait_readers > 0 && !WaitForReaders(writer, o.wait_readers, o.wait_timeout_s)) {
+    if (StopRequested()) return 0;
+    std::fprintf(stderr,
+                 "etde-camera: warning: %d reader(s) did not match within %.0f s; "
+                 "publishing anyway\n",
+                 o.wait_readers, o.wait_timeout_s);
+  }
+  std::fprintf(stderr, "etde-camera: publishing %s frames at %.2f Hz (domain %d)\n",
+               o.scenario.empty() ? o.recording.c_str() : o.scenario.c_str(), rate,
+               common.Domain());
+
+  etde::Frame live;
+  std::string truth_line;
+  etde_msg_PointCloudFrame msg{};
+  const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
+  const std::int64_t start_ns = MonotonicNs();
+  std::uint64_t published = 0;
+  for (std::uint64_t n = 0; n < total && !StopRequested(); ++n) {
+    const std::uint64_t i = n % run_frames;
+    const std::int64_t due = start_ns + static_cast<std::int64_t>(n) * period_ns;
+    const std::int64_t t0 = MonotonicNs();
+    if (t0 < due) SleepUntilMonotonicNs(due);
+    if (StopRequested()) break;
+    const std::int64_t t1 = MonotonicNs();
+    if (t1 - due > period_ns)
+      health.ReportProblem("source slower than " + std::to_string(rate) + " Hz");
+    etde::Frame* frame = &live;
+    if (o.preload > 0) {
+      frame = &cache[i];
+      // Cycled frames repeat their first pass's truth: written for the first pass only.
+      truth_line = n < cache.size() ? cache_truth[i] : std::string();
+      frame->meta.stamp_ns = RealtimeNs();
+      frame->meta.has_stamp = true;
+    } else {
+      source->Get(i, n, live, truth_line);
+    }
+    // Frame indices keep increasing across loops of the simulator; a recording's own indices
+    // restart on a loop (ETDE resets its warm start on a backward jump).
+    if (!o.scenario.empty() || o.preload > 0) frame->meta.index = n;
+    FrameToWire(*frame, sensor_id, RealtimeNs(), msg);
+    Check(dds_write(writer, &msg), "publishing a frame");
+    ++published;
+    if (truth_file.is_open() && !truth_line.empty()) {
+      // The ground truth of the frame as published (its index may differ after a loop).
+      truth_file << truth_line << '\n';
+      truth_file.flush();
+    }
+    health.RecordProcessing(static_cast<double>(MonotonicNs() - t1) * 1e-9);
+    health.Poll();
+  }
+  // Let reliable readers take the last frames before the writer goes away.
+  dds_sleepfor(DDS_MSECS(200));
+  health.PublishStopping();
+  std::fprintf(stderr, "etde-camera: published %llu frames\n",
+               static_cast<unsigned long long>(published));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "etde-camera: ToF frame ingest over DDS (etde/frame). Live simulator (--scenario) at the\n"
+      "camera rate, or a recording (--recording) at its recorded rate or --rate."};
+  CommonOptions common;
+  AddCommonOptions(app, common);
+  CameraOptions o;
+  auto* scenario = app.add_option("--scenario", o.scenario, "scenario YAML: live simulator")
+                       ->check(CLI::ExistingFile);
+  auto* recording = app.add_option("--recording", o.recording, "recording directory to replay")
+                        ->check(CLI::ExistingDirectory);
+  scenario->excludes(recording);
+  app.add_option("--scenario-set", o.scenario_sets,
+                 "scenario override KEY=VALUE, repeatable (e.g. trajectory.speed_m_s=2)");
+  app.add_option("--frame", o.point_frame, "recording's point frame: camera | optical");
+  app.add_option("--seed", o.seed, "simulator noise seed (same seed, same frames)");
+  app.add_option("--rate", o.rate, "publish rate, Hz (default: camera / recorded rate)");
+  app.add_option("--from", o.from, "simulator: first station, metres");
+  app.add_option("--to", o.to, "simulator: last station, metres");
+  app.add_flag("--loop", o.loop, "start over at the end");
+  app.add_option("--count", o.count, "stop after N frames (default: one pass)");
+  app.add_option("--preload", o.preload,
+                 "render/read the first N frames once, then publish them cyclically (benchmarks)");
+  app.add_option("--truth", o.truth,
+                 "simulator: write each published frame's ground truth "
+                 "(JSON Lines) to FILE");
+  app.add_option("--sensor-id", o.sensor_id, "sensor id on the wire");
+  app.add_option("--wait-readers", o.wait_readers,
+                 "wait for N frame readers before publishing (default 1; 0: do not wait)");
+  app.add_option("--wait-timeout", o.wait_timeout_s, "seconds to wait for them (default 30)");
+  if (const int rc = ParseCommandLine(app, argc, argv); rc >= 0) return rc;
+  if (o.scenario.empty() && o.recording.empty() && !common.print_qos) {
+    std::fprintf(stderr, "etde-camera: error: give --scenario FILE or --recording DIR (--help)\n");
+    return etde::io::kExitUsageError;
+  }
+  return etde::io::RunReportingErrors("etde-camera", [&] { return RunCamera(common, o); });
+}

@@ -1,0 +1,58 @@
+// Conversions between core structs (core/include/etde) and wire types (idl/etde_msgs.idl), and
+// the validation of incoming samples. Point payloads are never copied on the way out: the wire
+// sequence borrows the core buffer (_release = false), so the buffer must outlive the write.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "etde/estimates.h"
+#include "etde/frame.h"
+#include "etde/pipe_pose.h"
+#include "etde/work_items.h"
+#include "etde_msgs.h"
+
+namespace etde::dds {
+
+// Largest frame accepted: 4096 × 4096 points (a Helios2 frame is 640 × 480).
+inline constexpr std::uint64_t kMaxFramePoints = 4096ull * 4096ull;
+// Largest work item accepted (a work item is a subset of one frame).
+inline constexpr std::uint64_t kMaxWorkItemPoints = kMaxFramePoints;
+
+enum class SampleCheck {
+  kOk = 0,
+  kEmpty,          // no points at all
+  kCountMismatch,  // xyzi length ≠ 4 × width × height
+  kTooLarge,       // width × height beyond kMaxFramePoints (or overflowing)
+  kBadMetadata,    // NaN/inf odometer or gravity, zero gravity, negative stamp
+};
+std::string_view ToString(SampleCheck check);
+
+SampleCheck CheckFrame(const etde_msg_PointCloudFrame& msg);
+
+// Borrows frame.points for msg.xyzi. `sensor_id` is truncated to the IDL bound.
+void FrameToWire(const Frame& frame, std::string_view sensor_id, std::int64_t publish_ns,
+                 etde_msg_PointCloudFrame& msg);
+// Copies a CheckFrame-valid sample into `frame`, reusing its capacity.
+void WireToFrame(const etde_msg_PointCloudFrame& msg, Frame& frame);
+
+void PoseToWire(const PoseResult& pose, etde_msg_PoseResult& msg);
+PoseResult PoseFromWire(const etde_msg_PoseResult& msg);
+
+SampleCheck CheckWorkItem(const etde_msg_WorkItemHeader& header, const dds_sequence_float& xyzi);
+// Borrows the cloud's points for msg.xyzi.
+void WorkItemToWire(const WorkItemHeader& header, const ScsCloud& points, std::int64_t publish_ns,
+                    etde_msg_WorkItemHeader& msg_header, dds_sequence_float& msg_xyzi);
+// Fills header and points (points' capacity grows to the largest item seen, once).
+void WorkItemFromWire(const etde_msg_WorkItemHeader& msg_header, const dds_sequence_float& xyzi,
+                      WorkItemHeader& header, ScsCloud& points);
+
+void ElbowToWire(const ElbowEstimate& e, etde_msg_ElbowEstimate& msg);
+ElbowEstimate ElbowFromWire(const etde_msg_ElbowEstimate& msg);
+void TeeToWire(const TeeEstimate& e, etde_msg_TeeEstimate& msg);
+TeeEstimate TeeFromWire(const etde_msg_TeeEstimate& msg);
+
+void ReportToWire(const FrameReport& report, etde_msg_FrameReport& msg);
+FrameReport ReportFromWire(const etde_msg_FrameReport& msg);
+
+}  // namespace etde::dds

@@ -1,0 +1,48 @@
+// A domain participant with the etde topics, readers and writers made from the QoS table.
+// Errors from the DDS C API become DdsError (a runtime failure, exit 1).
+#pragma once
+
+#include <dds/dds.h>
+
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "etde/dds/qos.h"
+
+namespace etde::dds {
+
+class DdsError : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Throws DdsError "WHAT: <cyclone's message>" when `rc` is negative; returns `rc` otherwise.
+dds_return_t Check(dds_return_t rc, std::string_view what);
+
+class Participant {
+ public:
+  // `domain` < 0 selects the default domain (CYCLONEDDS_URI's Id, else 0).
+  Participant(int domain, double frame_period_s);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  dds_entity_t handle() const { return participant_; }
+  double frame_period_s() const { return frame_period_s_; }
+  // Topic entities are created on first use and shared by every reader/writer of the topic.
+  dds_entity_t TopicOf(Topic topic);
+  dds_entity_t CreateReader(Topic topic);
+  dds_entity_t CreateWriter(Topic topic);
+
+ private:
+  dds_entity_t participant_ = 0;
+  double frame_period_s_;
+  std::array<dds_entity_t, kNumTopics> topics_{};
+};
+
+// Blocks until `writer` has at least `count` matched readers, or `timeout_s` passes, or a stop
+// is requested. Returns whether they matched.
+bool WaitForReaders(dds_entity_t writer, int count, double timeout_s);
+
+}  // namespace etde::dds

@@ -1,0 +1,75 @@
+// The QoS of every etde topic, in one table (README.md and deploy/README.md repeat it).
+// Deadlines derive from the frame period T = 1 / camera.rate_hz: a stream that misses 2.5
+// frames in a row is late, which tolerates one dropped frame plus jitter yet flags a stalled
+// or dead producer within a quarter of a second at 10 Hz.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <array>
+#include <string_view>
+
+namespace etde::dds {
+
+enum class Topic : int {
+  kFrame = 0,
+  kPose,
+  kElbowWork,
+  kTeeWork,
+  kElbowEstimate,
+  kTeeEstimate,
+  kReport,
+  kHealth,
+};
+inline constexpr int kNumTopics = 8;
+
+enum class Reliability { kReliable, kBestEffort };
+enum class Durability { kVolatile, kTransientLocal };
+
+struct TopicQos {
+  Topic topic;
+  std::string_view name;  // DDS topic name
+  std::string_view type;  // fully scoped IDL type
+  Reliability reliability;
+  int history_depth;          // KEEP_LAST depth (writer and reader)
+  double deadline_periods;    // deadline = this × frame period; 0 = infinite
+  double deadline_fixed_s;    // deadline in seconds when not tied to the frame period
+  double liveliness_lease_s;  // AUTOMATIC liveliness with this lease
+  Durability durability;
+  std::string_view why;
+};
+
+// clang-format off
+inline constexpr std::array<TopicQos, kNumTopics> kQosTable = {{
+  {Topic::kFrame, "etde/frame", "etde::msg::PointCloudFrame", Reliability::kReliable, 2, 2.5, 0, 1.0,
+   Durability::kVolatile, "4.9 MB frames: depth 2 bounds memory; a slow reader loses the older frame (counted as a sequence gap) instead of stalling the camera"},
+  {Topic::kPose, "etde/pose", "etde::msg::PoseEstimate", Reliability::kReliable, 8, 2.5, 0, 1.0,
+   Durability::kVolatile, "small, every frame"},
+  {Topic::kElbowWork, "etde/work/elbow", "etde::msg::ElbowWorkItem", Reliability::kReliable, 2, 2.5, 0, 1.0,
+   Durability::kVolatile, "frame k's points for EDE (Fig. 14); an item older than k-1 is useless"},
+  {Topic::kTeeWork, "etde/work/tee", "etde::msg::TeeWorkItem", Reliability::kReliable, 2, 2.5, 0, 1.0,
+   Durability::kVolatile, "frame k's points for TDE (Fig. 14)"},
+  {Topic::kElbowEstimate, "etde/estimate/elbow", "etde::msg::ElbowEstimate", Reliability::kReliable, 8, 2.5, 0, 0.5,
+   Durability::kVolatile, "EDE results; a short lease makes a dead EDE visible within 0.5 s"},
+  {Topic::kTeeEstimate, "etde/estimate/tee", "etde::msg::TeeEstimate", Reliability::kReliable, 8, 2.5, 0, 0.5,
+   Durability::kVolatile, "TDE results"},
+  {Topic::kReport, "etde/report", "etde::msg::FrameReport", Reliability::kReliable, 32, 2.5, 0, 1.0,
+   Durability::kVolatile, "every fused report reaches the surface station"},
+  {Topic::kHealth, "etde/health", "etde::msg::Health", Reliability::kReliable, 1, 0, 2.5, 1.0,
+   Durability::kTransientLocal, "keyed by component, 1 Hz + on change; a late monitor gets the last state"},
+}};
+// clang-format on
+
+const TopicQos& QosOf(Topic topic);
+
+// Builds the reader/writer QoS of `topic` for frame period `frame_period_s` (caller deletes
+// with dds_delete_qos). Writer and reader get the same QoS, so they always match.
+dds_qos_t* MakeQos(Topic topic, double frame_period_s);
+
+// Deadline of `topic` in seconds (0 = infinite).
+double DeadlineSeconds(Topic topic, double frame_period_s);
+
+// The table as Markdown, for --qos-table and the docs.
+void PrintQosTable(double frame_period_s);
+
+}  // namespace etde::dds

@@ -1,0 +1,221 @@
+#include "etde/dds/convert.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+namespace etde::dds {
+namespace {
+
+bool Finite(double v) {
+  return std::isfinite(v);
+}
+
+template <typename Msg, typename Estimate>
+void EstimateToWire(const Estimate& e, Msg& msg) {
+  msg.frame_index = e.frame_index;
+  msg.detected = e.detected;
+  msg.coverage.inner_occupied = e.coverage.inner_occupied;
+  msg.coverage.outer_occupied = e.coverage.outer_occupied;
+  msg.theta_known = e.theta.has_value();
+  msg.theta = e.theta.value_or(0.0);
+  msg.radius_known = e.radius.has_value();
+  msg.radius = e.radius.value_or(0.0);
+  msg.distance_known = e.distance.has_value();
+  msg.distance = e.distance.value_or(0.0);
+  msg.length_known = e.length.has_value();
+  msg.length = e.length.value_or(0.0);
+}
+
+template <typename Estimate, typename Msg>
+Estimate EstimateFromWire(const Msg& msg) {
+  Estimate e;
+  e.frame_index = msg.frame_index;
+  e.detected = msg.detected;
+  e.coverage.inner_occupied = msg.coverage.inner_occupied;
+  e.coverage.outer_occupied = msg.coverage.outer_occupied;
+  if (msg.theta_known) e.theta = msg.theta;
+  if (msg.radius_known) e.radius = msg.radius;
+  if (msg.distance_known) e.distance = msg.distance;
+  if (msg.length_known) e.length = msg.length;
+  return e;
+}
+
+}  // namespace
+
+std::string_view ToString(SampleCheck check) {
+  switch (check) {
+    case SampleCheck::kOk:
+      return "ok";
+    case SampleCheck::kEmpty:
+      return "empty";
+    case SampleCheck::kCountMismatch:
+      return "point count differs from width x height";
+    case SampleCheck::kTooLarge:
+      return "absurd size";
+    case SampleCheck::kBadMetadata:
+      return "non-finite or invalid metadata";
+  }
+  return "unknown";
+}
+
+SampleCheck CheckFrame(const etde_msg_PointCloudFrame& msg) {
+  const std::uint64_t n = static_cast<std::uint64_t>(msg.width) * msg.height;
+  if (msg.width > kMaxFramePoints || msg.height > kMaxFramePoints || n > kMaxFramePoints) {
+    return SampleCheck::kTooLarge;
+  }
+  if (n == 0 && msg.xyzi._length == 0) return SampleCheck::kEmpty;
+  if (static_cast<std::uint64_t>(msg.xyzi._length) != 4 * n) return SampleCheck::kCountMismatch;
+  const double g = std::sqrt(msg.gravity.x * msg.gravity.x + msg.gravity.y * msg.gravity.y +
+                             msg.gravity.z * msg.gravity.z);
+  if (!Finite(msg.odometer_m) || !Finite(g) || g < 0.5 || g > 1.5 ||
+      (msg.has_stamp && msg.stamp_ns < 0)) {
+    return SampleCheck::kBadMetadata;
+  }
+  return SampleCheck::kOk;
+}
+
+void FrameToWire(const Frame& frame, std::string_view sensor_id, std::int64_t publish_ns,
+                 etde_msg_PointCloudFrame& msg) {
+  std::snprintf(msg.sensor_id, sizeof msg.sensor_id, "%.*s", static_cast<int>(sensor_id.size()),
+                sensor_id.data());
+  msg.frame_index = frame.meta.index;
+  msg.stamp_ns = frame.meta.stamp_ns;
+  msg.has_stamp = frame.meta.has_stamp;
+  msg.publish_ns = publish_ns;
+  msg.odometer_m = frame.meta.odometer_m;
+  msg.gravity = {frame.meta.gravity.x(), frame.meta.gravity.y(), frame.meta.gravity.z()};
+  msg.width = frame.width;
+  msg.height = frame.height;
+  // PointXYZI is four packed float32 (static_assert in frame.h): borrow it as float[4n].
+  msg.xyzi._buffer = const_cast<float*>(reinterpret_cast<const float*>(frame.points.data()));
+  msg.xyzi._length = static_cast<std::uint32_t>(4 * frame.points.size());
+  msg.xyzi._maximum = msg.xyzi._length;
+  msg.xyzi._release = false;
+}
+
+void WireToFrame(const etde_msg_PointCloudFrame& msg, Frame& frame) {
+  frame.width = msg.width;
+  frame.height = msg.height;
+  const std::size_t n = msg.xyzi._length / 4;
+  if (frame.points.size() != n) frame.points.resize(n);
+  // PointXYZI is four packed float32 with default member initializers only (frame.h).
+  std::memcpy(static_cast<void*>(frame.points.data()), msg.xyzi._buffer, n * sizeof(PointXYZI));
+  frame.meta.index = msg.frame_index;
+  frame.meta.stamp_ns = msg.stamp_ns;
+  frame.meta.has_stamp = msg.has_stamp;
+  frame.meta.odometer_m = msg.odometer_m;
+  frame.meta.gravity = {msg.gravity.x, msg.gravity.y, msg.gravity.z};
+}
+
+void PoseToWire(const PoseResult& pose, etde_msg_PoseResult& msg) {
+  msg.status = static_cast<etde_msg_PoseStatus>(pose.status);
+  const PipePose& p = pose.pose;
+  msg.pose = {p.d_max, p.d_min, p.roll, p.pitch, p.yaw, p.dy, p.dz, p.ovality_angle};
+  msg.num_sampled = pose.num_sampled;
+  msg.num_inliers = pose.num_inliers;
+  msg.iterations = pose.iterations;
+  msg.rms_residual_m = pose.rms_residual_m;
+}
+
+PoseResult PoseFromWire(const etde_msg_PoseResult& msg) {
+  PoseResult r;
+  r.status = static_cast<PoseStatus>(msg.status);
+  const etde_msg_PipePose& p = msg.pose;
+  r.pose.d_max = p.d_max;
+  r.pose.d_min = p.d_min;
+  r.pose.roll = p.roll;
+  r.pose.pitch = p.pitch;
+  r.pose.yaw = p.yaw;
+  r.pose.dy = p.dy;
+  r.pose.dz = p.dz;
+  r.pose.ovality_angle = p.ovality_angle;
+  r.num_sampled = msg.num_sampled;
+  r.num_inliers = msg.num_inliers;
+  r.iterations = msg.iterations;
+  r.rms_residual_m = msg.rms_residual_m;
+  return r;
+}
+
+SampleCheck CheckWorkItem(const etde_msg_WorkItemHeader& h, const dds_sequence_float& xyzi) {
+  if (xyzi._length % 4 != 0) return SampleCheck::kCountMismatch;
+  if (xyzi._length / 4 > kMaxWorkItemPoints) return SampleCheck::kTooLarge;
+  if (!Finite(h.odometer_m) || !Finite(h.pipe.d_max) || !Finite(h.pipe.d_min) ||
+      !Finite(h.pipe.ovality_angle) || (h.pose_ok && (h.pipe.d_max <= 0 || h.pipe.d_min <= 0))) {
+    return SampleCheck::kBadMetadata;
+  }
+  return SampleCheck::kOk;
+}
+
+void WorkItemToWire(const WorkItemHeader& header, const ScsCloud& points, std::int64_t publish_ns,
+                    etde_msg_WorkItemHeader& mh, dds_sequence_float& xyzi) {
+  mh.frame_index = header.frame_index;
+  mh.stamp_ns = header.stamp_ns;
+  mh.publish_ns = publish_ns;
+  mh.odometer_m = header.odometer_m;
+  mh.pose_ok = header.pose_ok;
+  mh.pipe = {header.pipe.d_max, header.pipe.d_min, header.pipe.ovality_angle};
+  mh.dropped = static_cast<std::uint32_t>(points.dropped());
+  static_assert(sizeof(ScsPoint) == 4 * sizeof(float));
+  xyzi._buffer = const_cast<float*>(reinterpret_cast<const float*>(points.data()));
+  xyzi._length = static_cast<std::uint32_t>(4 * points.size());
+  xyzi._maximum = xyzi._length;
+  xyzi._release = false;
+}
+
+void WorkItemFromWire(const etde_msg_WorkItemHeader& mh, const dds_sequence_float& xyzi,
+                      WorkItemHeader& header, ScsCloud& points) {
+  header.frame_index = mh.frame_index;
+  header.stamp_ns = mh.stamp_ns;
+  header.odometer_m = mh.odometer_m;
+  header.pose_ok = mh.pose_ok;
+  header.pipe = {mh.pipe.d_max, mh.pipe.d_min, mh.pipe.ovality_angle};
+  const std::size_t n = xyzi._length / 4;
+  points.Clear();
+  if (points.capacity() < n) points.Reserve(n);
+  const float* f = xyzi._buffer;
+  for (std::size_t i = 0; i < n; ++i, f += 4) points.Push({f[0], f[1], f[2], f[3]});
+}
+
+void ElbowToWire(const ElbowEstimate& e, etde_msg_ElbowEstimate& msg) {
+  EstimateToWire(e, msg);
+}
+ElbowEstimate ElbowFromWire(const etde_msg_ElbowEstimate& msg) {
+  return EstimateFromWire<ElbowEstimate>(msg);
+}
+void TeeToWire(const TeeEstimate& e, etde_msg_TeeEstimate& msg) {
+  EstimateToWire(e, msg);
+}
+TeeEstimate TeeFromWire(const etde_msg_TeeEstimate& msg) {
+  return EstimateFromWire<TeeEstimate>(msg);
+}
+
+void ReportToWire(const FrameReport& r, etde_msg_FrameReport& msg) {
+  msg.frame_index = r.frame_index;
+  msg.stamp_ns = r.stamp_ns;
+  msg.odometer_m = r.odometer_m;
+  msg.pipe_type = static_cast<etde_msg_PipeType>(r.pipe_type);
+  PoseToWire(r.pose, msg.pose);
+  msg.elbow_present = r.elbow.has_value();
+  msg.elbow = {};
+  if (r.elbow) ElbowToWire(*r.elbow, msg.elbow);
+  msg.tee_present = r.tee.has_value();
+  msg.tee = {};
+  if (r.tee) TeeToWire(*r.tee, msg.tee);
+  msg.degraded = r.degraded;
+}
+
+FrameReport ReportFromWire(const etde_msg_FrameReport& msg) {
+  FrameReport r;
+  r.frame_index = msg.frame_index;
+  r.stamp_ns = msg.stamp_ns;
+  r.odometer_m = msg.odometer_m;
+  r.pipe_type = static_cast<PipeType>(msg.pipe_type);
+  r.pose = PoseFromWire(msg.pose);
+  if (msg.elbow_present) r.elbow = ElbowFromWire(msg.elbow);
+  if (msg.tee_present) r.tee = TeeFromWire(msg.tee);
+  r.degraded = msg.degraded;
+  return r;
+}
+
+}  // namespace etde::dds

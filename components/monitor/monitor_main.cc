@@ -1,0 +1,415 @@
+// etde-monitor: the surface station. Subscribes to the fused reports and every component's
+// health; shows a live terminal view (pipe type, features and their parameters, health of each
+// component), writes detections and state changes as JSON Lines (--events) and every report in
+// the offline-results format (--reports). With --truth (the camera's ground truth) it ends with
+// a summary: each feature, the distance before its start at which it was first detected, and
+// the estimated against the true parameters.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "etde/dds/clock.h"
+#include "etde/dds/convert.h"
+#include "etde/dds/options.h"
+#include "etde/dds/participant.h"
+#include "etde/dds/qos.h"
+#include "etde/dds/reader_waitset.h"
+#include "etde/dds/signals.h"
+#include "etde/io/errors.h"
+#include "etde/offline/report_json.h"
+#include "etde/params.h"
+
+namespace {
+
+using namespace etde::dds;
+using Json = nlohmann::ordered_json;
+
+struct MonitorOptions {
+  bool plain = false;
+  std::string events;
+  std::string reports;
+  std::string truth;
+  std::uint64_t until_frames = 0;
+  double duration_s = 0;
+  double idle_exit_s = 0;
+  bool require_detections = false;
+};
+
+const char* StateName(etde_msg_ComponentState s) {
+  switch (s) {
+    case etde_msg_STATE_STARTING:
+      return "starting";
+    case etde_msg_STATE_RUNNING:
+      return "running";
+    case etde_msg_STATE_DEGRADED:
+      return "DEGRADED";
+    case etde_msg_STATE_STOPPING:
+      return "stopping";
+  }
+  return "?";
+}
+
+std::string Fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+std::string Opt(const std::optional<double>& v, const char* format, double scale = 1.0) {
+  return v ? Fmt(format, *v * scale) : std::string("  —  ");
+}
+
+// One line per feature estimate, in human units (degrees, metres).
+template <typename Estimate>
+std::string DescribeEstimate(const char* name, const Estimate& e) {
+  return std::string(name) + ": theta " + Opt(e.theta, "%7.1f°", 180.0 / M_PI) + "  radius " +
+         Opt(e.radius, "%.3f m") + "  distance " + Opt(e.distance, "%.3f m") + "  length " +
+         Opt(e.length, "%.3f m");
+}
+
+class EventLog {
+ public:
+  explicit EventLog(const std::string& path) {
+    if (!path.empty()) {
+      file_.open(path);
+      if (!file_) throw etde::io::IoError(path + ": cannot write the event log");
+    }
+  }
+  void Write(Json event, bool plain) {
+    event["t"] = static_cast<double>(RealtimeNs()) * 1e-9;
+    const std::string line = event.dump();
+    if (file_.is_open()) {
+      file_ << line << '\n';
+      file_.flush();
+    }
+    if (plain) std::printf("event %s\n", line.c_str());
+  }
+
+ private:
+  std::ofstream file_;
+};
+
+// Ground truth of one frame: the features ahead (etde-camera --truth / etde-sim's file).
+struct TruthFeature {
+  std::string kind;
+  int segment = 0;
+  double distance_m = 0, theta_deg = 0, radius_m = 0, length_m = 0;
+};
+
+std::map<std::uint64_t, std::vector<TruthFeature>> ReadTruth(const std::string& path) {
+  std::map<std::uint64_t, std::vector<TruthFeature>> truth;
+  std::ifstream in(path);
+  if (!in) throw etde::io::IoError(path + ": cannot read the ground truth");
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    try {
+      const auto j = nlohmann::json::parse(line);
+      auto& list = truth[j.at("frame").get<std::uint64_t>()];
+      for (const auto& f : j.at("features")) {
+        list.push_back({f.at("kind").get<std::string>(), f.at("segment").get<int>(),
+                        f.at("distance_m").get<double>(), f.at("theta_deg").get<double>(),
+                        f.at("radius_m").get<double>(), f.at("length_m").get<double>()});
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw etde::io::IoError(path + ":" + std::to_string(line_no) + ": " + e.what());
+    }
+  }
+  return truth;
+}
+
+struct Accumulated {
+  double sum = 0;
+  int n = 0;
+  void Add(const std::optional<double>& v) {
+    if (v && std::isfinite(*v)) {
+      sum += *v;
+      ++n;
+    }
+  }
+  std::string Mean(const char* format, double scale = 1.0) const {
+    return n > 0 ? Fmt(format, sum / n * scale) : std::string("—");
+  }
+};
+
+// Per feature: first detection (report of its kind while it is still ahead), mean estimates
+// over the frames that detected it before its start.
+struct FeatureSummary {
+  TruthFeature truth;  // as seen at its first detection (or the first frame listing it)
+  bool detected = false;
+  std::uint64_t first_frame = 0;
+  double detected_at_m = 0;  // true Δx at the first detection
+  int frames = 0;
+  Accumulated theta, radius, length, distance_error;
+};
+
+// Returns whether every feature was detected.
+bool PrintSummary(const std::map<std::uint64_t, etde::FrameReport>& reports,
+                  const std::map<std::uint64_t, std::vector<TruthFeature>>& truth) {
+  std::map<int, FeatureSummary> features;
+  for (const auto& [frame, list] : truth) {
+    for (const TruthFeature& f : list) {
+      auto [it, inserted] = features.try_emplace(f.segment);
+      if (inserted) it->second.truth = f;
+      FeatureSummary& s = it->second;
+      const auto r = reports.find(frame);
+      if (r == reports.end() || f.distance_m <= 0) continue;
+      const etde::FrameReport& rep = r->second;
+      const bool elbow = f.kind == "elbow";
+      if (rep.pipe_type != (elbow ? etde::PipeType::kElbow : etde::PipeType::kTee)) continue;
+      // Only the nearest feature of its kind is attributed (the report holds one of each).
+      bool nearest = true;
+      for (const TruthFeature& g : list) {
+        if (g.kind == f.kind && g.distance_m > 0 && g.distance_m < f.distance_m) nearest = false;
+      }
+      if (!nearest) continue;
+      if (!s.detected) {
+        s.detected = true;
+        s.first_frame = frame;
+        s.detected_at_m = f.distance_m;
+        s.truth = f;
+      }
+      ++s.frames;
+      if (elbow && rep.elbow) {
+        s.theta.Add(rep.elbow->theta);
+        s.radius.Add(rep.elbow->radius);
+        s.length.Add(rep.elbow->length);
+        if (rep.elbow->distance) s.distance_error.Add(*rep.elbow->distance - f.distance_m);
+      } else if (!elbow && rep.tee) {
+        s.theta.Add(rep.tee->theta);
+        s.radius.Add(rep.tee->radius);
+        s.length.Add(rep.tee->length);
+        if (rep.tee->distance) s.distance_error.Add(*rep.tee->distance - f.distance_m);
+      }
+    }
+  }
+  std::printf("\n== summary: %zu reports, %zu features ==\n", reports.size(), features.size());
+  std::printf("%-6s %-4s %-9s %-12s %-16s %-18s %-18s %-10s\n", "kind", "seg", "detected",
+              "at (m before)", "theta est/true", "radius est/true m", "length est/true m",
+              "dist err m");
+  bool all = !features.empty();
+  for (const auto& [seg, s] : features) {
+    all = all && s.detected;
+    const TruthFeature& t = s.truth;
+    std::printf("%-6s %-4d %-9s %-12s %-16s %-18s %-18s %-10s\n", t.kind.c_str(), seg,
+                s.detected ? ("#" + std::to_string(s.first_frame)).c_str() : "NO",
+                s.detected ? Fmt("%.2f", s.detected_at_m).c_str() : "—",
+                (s.theta.Mean("%.1f", 180.0 / M_PI) + "/" + Fmt("%.1f", t.theta_deg)).c_str(),
+                (s.radius.Mean("%.3f") + "/" + Fmt("%.3f", t.radius_m)).c_str(),
+                (s.length.Mean("%.3f") + "/" + Fmt("%.3f", t.length_m)).c_str(),
+                s.distance_error.Mean("%+.3f").c_str());
+  }
+  std::printf("%s\n", all ? "every feature detected" : "NOT every feature was detected");
+  return all;
+}
+
+struct ComponentView {
+  etde_msg_Health health{};
+  std::int64_t received_ns = 0;
+};
+
+void DrawScreen(const std::optional<etde::FrameReport>& last, double latency_ms,
+                const std::vector<std::string>& detections,
+                const std::map<std::string, ComponentView>& components, std::uint64_t received,
+                std::uint64_t degraded) {
+  std::printf("\033[H\033[2J");
+  std::printf("etde-monitor — surface station        reports %llu (degraded %llu)\n\n",
+              static_cast<unsigned long long>(received), static_cast<unsigned long long>(degraded));
+  if (last) {
+    const etde::FrameReport& r = *last;
+    std::printf("frame %llu   odometer %.2f m   latency %.1f ms   %s%s\n",
+                static_cast<unsigned long long>(r.frame_index), r.odometer_m, latency_ms,
+                std::string(etde::ToString(r.pipe_type)).c_str(),
+                r.degraded ? "   [DEGRADED]" : "");
+    const etde::PipePose& p = r.pose.pose;
+    if (r.pose.ok()) {
+      std::printf("pose: D %.3f/%.3f m  roll %.1f°  pitch %.2f°  yaw %.2f°  dy %.3f  dz %.3f m\n",
+                  p.d_max, p.d_min, etde::RadToDeg(p.roll), etde::RadToDeg(p.pitch),
+                  etde::RadToDeg(p.yaw), p.dy, p.dz);
+    } else {
+      std::printf("pose: not trusted (%s)\n", std::string(etde::ToString(r.pose.status)).c_str());
+    }
+    std::printf("%s\n", r.elbow ? DescribeEstimate("elbow", *r.elbow).c_str() : "elbow: (missing)");
+    std::printf("%s\n", r.tee ? DescribeEstimate("tee  ", *r.tee).c_str() : "tee  : (missing)");
+  } else {
+    std::printf("waiting for reports...\n");
+  }
+  std::printf("\ndetections:\n");
+  const std::size_t first = detections.size() > 8 ? detections.size() - 8 : 0;
+  for (std::size_t i = first; i < detections.size(); ++i)
+    std::printf("  %s\n", detections[i].c_str());
+  std::printf("\n%-8s %-9s %7s %8s %8s %8s %6s %6s %6s %6s %5s  %s\n", "comp", "state", "rate",
+              "p50 ms", "p99 ms", "max ms", "dlmiss", "lvlost", "drop", "reject", "late", "detail");
+  for (const auto& [name, c] : components) {
+    const etde_msg_Health& h = c.health;
+    std::printf(
+        "%-8s %-9s %7.1f %8.2f %8.2f %8.2f %6llu %6llu %6llu %6llu %5llu  %s\n", name.c_str(),
+        StateName(h.state), h.frame_rate_hz, h.processing_p50_s * 1e3, h.processing_p99_s * 1e3,
+        h.processing_max_s * 1e3, static_cast<unsigned long long>(h.deadline_missed),
+        static_cast<unsigned long long>(h.liveliness_lost),
+        static_cast<unsigned long long>(h.dropped), static_cast<unsigned long long>(h.rejected),
+        static_cast<unsigned long long>(h.late), h.detail);
+  }
+  std::fflush(stdout);
+}
+
+int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
+  const etde::Params params = common.LoadParams();
+  if (common.print_qos) {
+    PrintQosTable(FramePeriod(params));
+    return 0;
+  }
+  InstallStopHandlers();
+  const bool plain = o.plain || isatty(STDOUT_FILENO) == 0;
+  EventLog events(o.events);
+  std::ofstream reports_file;
+  if (!o.reports.empty()) {
+    reports_file.open(o.reports);
+    if (!reports_file) throw etde::io::IoError(o.reports + ": cannot write the reports");
+  }
+
+  Participant participant(common.Domain(), FramePeriod(params));
+  const dds_entity_t report_reader = participant.CreateReader(Topic::kReport);
+  const dds_entity_t health_reader = participant.CreateReader(Topic::kHealth);
+  ReaderWaitSet waitset(participant.handle(), {report_reader, health_reader});
+  if (!plain) std::printf("\033[?25l");  // hide the cursor while redrawing
+
+  etde_msg_FrameReport report_msg{};
+  etde_msg_Health health_msg{};
+  dds_sample_info_t info;
+  std::map<std::uint64_t, etde::FrameReport> reports;  // kept for the summary
+  std::map<std::string, ComponentView> components;
+  std::vector<std::string> detections;
+  std::optional<etde::FrameReport> last;
+  etde::PipeType last_type = etde::PipeType::kStraight;
+  bool last_degraded = false;
+  std::uint64_t received = 0, degraded = 0;
+  double latency_ms = 0;
+  const std::int64_t start_ns = MonotonicNs();
+  std::int64_t last_report_ns = 0, last_draw_ns = 0, last_status_ns = start_ns;
+
+  while (!StopRequested()) {
+    waitset.Wait(DDS_MSECS(50));
+    const std::int64_t now = MonotonicNs();
+    while (TakeNext(report_reader, &report_msg, info)) {
+      if (!info.valid_data) continue;
+      const etde::FrameReport r = ReportFromWire(report_msg);
+      ++received;
+      if (r.degraded) ++degraded;
+      last_report_ns = now;
+      latency_ms = static_cast<double>(RealtimeNs() - report_msg.publish_ns) * 1e-6;
+      if (reports_file.is_open()) {
+        Json j = etde::offline::ReportToJson(r);
+        j["degraded"] = r.degraded;
+        reports_file << j.dump() << '\n';
+      }
+      if (r.pipe_type != last_type) {
+        Json e = {{"event", r.pipe_type == etde::PipeType::kStraight ? "feature_end" : "detected"},
+                  {"frame", r.frame_index},
+                  {"odometer_m", r.odometer_m},
+                  {"from", std::string(etde::ToString(last_type))},
+                  {"pipe_type", std::string(etde::ToString(r.pipe_type))}};
+        const Json j = etde::offline::ReportToJson(r);
+        if (r.pipe_type == etde::PipeType::kElbow) e["elbow"] = j["elbow"];
+        if (r.pipe_type == etde::PipeType::kTee) e["tee"] = j["tee"];
+        if (r.pipe_type != etde::PipeType::kStraight) {
+          const std::string what = r.pipe_type == etde::PipeType::kElbow
+                                       ? DescribeEstimate("elbow", *r.elbow)
+                                       : DescribeEstimate("tee", *r.tee);
+          detections.push_back("frame " + std::to_string(r.frame_index) + " @ " +
+                               Fmt("%.2f m", r.odometer_m) + "  " + what);
+        }
+        events.Write(e, plain);
+        last_type = r.pipe_type;
+      }
+      if (r.degraded != last_degraded) {
+        events.Write({{"event", r.degraded ? "degraded" : "complete"},
+                      {"frame", r.frame_index},
+                      {"elbow_present", r.elbow.has_value()},
+                      {"tee_present", r.tee.has_value()}},
+                     plain);
+        last_degraded = r.degraded;
+      }
+      reports[r.frame_index] = r;
+      last = r;
+    }
+    while (TakeNext(health_reader, &health_msg, info)) {
+      if (!info.valid_data) continue;
+      ComponentView& c = components[health_msg.component];
+      if (c.received_ns == 0 || c.health.state != health_msg.state) {
+        events.Write({{"event", "health"},
+                      {"component", std::string(health_msg.component)},
+                      {"state", StateName(health_msg.state)},
+                      {"detail", std::string(health_msg.detail)},
+                      {"deadline_missed", health_msg.deadline_missed},
+                      {"liveliness_lost", health_msg.liveliness_lost},
+                      {"dropped", health_msg.dropped},
+                      {"rejected", health_msg.rejected}},
+                     plain);
+      }
+      c.health = health_msg;
+      c.received_ns = now;
+    }
+    if (!plain && now - last_draw_ns > 250000000) {
+      DrawScreen(last, latency_ms, detections, components, received, degraded);
+      last_draw_ns = now;
+    } else if (plain && now - last_status_ns > 1000000000) {
+      std::printf("status reports=%llu degraded=%llu last_frame=%lld type=%s latency_ms=%.1f\n",
+                  static_cast<unsigned long long>(received),
+                  static_cast<unsigned long long>(degraded),
+                  last ? static_cast<long long>(last->frame_index) : -1LL,
+                  last ? std::string(etde::ToString(last->pipe_type)).c_str() : "-", latency_ms);
+      std::fflush(stdout);
+      last_status_ns = now;
+    }
+    if (o.until_frames > 0 && received >= o.until_frames) break;
+    if (o.duration_s > 0 && static_cast<double>(now - start_ns) * 1e-9 >= o.duration_s) break;
+    if (o.idle_exit_s > 0 && received > 0 &&
+        static_cast<double>(now - last_report_ns) * 1e-9 >= o.idle_exit_s) {
+      break;
+    }
+  }
+  if (!plain) {
+    DrawScreen(last, latency_ms, detections, components, received, degraded);
+    std::printf("\033[?25h");
+  }
+  dds_sample_free(&report_msg, &etde_msg_FrameReport_desc, DDS_FREE_CONTENTS);
+  bool all_detected = true;
+  if (!o.truth.empty()) all_detected = PrintSummary(reports, ReadTruth(o.truth));
+  std::fflush(stdout);
+  return o.require_detections && !all_detected ? etde::io::kExitRuntimeError : etde::io::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "etde-monitor: surface station. Live view of etde/report and etde/health; events as\n"
+      "JSON Lines; with --truth a detection summary against ground truth."};
+  CommonOptions common;
+  AddCommonOptions(app, common);
+  MonitorOptions o;
+  app.add_flag("--plain", o.plain, "line mode (also when stdout is not a terminal)");
+  app.add_option("--events", o.events, "write detections and state changes to FILE (JSON Lines)");
+  app.add_option("--reports", o.reports,
+                 "write every report to FILE (offline-results JSON Lines + \"degraded\")");
+  app.add_option("--truth", o.truth,
+                 "ground truth JSON Lines (etde-camera --truth): print a summary at the end");
+  app.add_flag("--require-detections", o.require_detections,
+               "with --truth: exit 1 unless every feature was detected");
+  app.add_option("--until-frames", o.until_frames, "stop after N reports");
+  app.add_option("--duration", o.duration_s, "stop after S seconds");
+  app.add_option("--idle-exit", o.idle_exit_s, "stop S seconds after the last report");
+  if (const int rc = ParseCommandLine(app, argc, argv); rc >= 0) return rc;
+  return etde::io::RunReportingErrors("etde-monitor", [&] { return RunMonitor(common, o); });
+}

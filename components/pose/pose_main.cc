@@ -1,0 +1,186 @@
+// etde-pose: the paper's ETDE process (§5, Fig. 14) — pose and straight-pipe estimation (§4.1),
+// partition of the ETDE band into the elbow and tee work items (§4.2), and the coordination:
+// on frame k it sends k's work to EDE and TDE and collects frame k-1's results, never blocking
+// on them. Each frame's fused report goes out as soon as both results are in; a result still
+// missing when the next frame's work is sent is declared missing and the report is marked
+// degraded (report_assembler.h gives the exact rule).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+
+#include "etde/dds/clock.h"
+#include "etde/dds/convert.h"
+#include "etde/dds/health.h"
+#include "etde/dds/options.h"
+#include "etde/dds/participant.h"
+#include "etde/dds/qos.h"
+#include "etde/dds/reader_waitset.h"
+#include "etde/dds/report_assembler.h"
+#include "etde/dds/signals.h"
+#include "etde/io/errors.h"
+#include "etde/partition.h"
+#include "etde/pose_estimator.h"
+
+namespace {
+
+using namespace etde::dds;
+
+struct Writers {
+  dds_entity_t pose, elbow_work, tee_work, report;
+};
+
+// Publishes every report that is complete or expired, in frame order.
+void PublishReady(ReportAssembler& assembler, const Writers& writers, HealthReporter& health,
+                  etde_msg_FrameReport& msg) {
+  while (auto ready = assembler.Pop()) {
+    ReportToWire(ready->report, msg);
+    msg.has_stamp = ready->has_stamp;
+    msg.publish_ns = ready->publish_ns;
+    msg.report_ns = RealtimeNs();
+    Check(dds_write(writers.report, &msg), "publishing a frame report");
+    if (ready->report.degraded) {
+      health.CountDegradedReport();
+      std::string missing = ready->elbow_missing && ready->tee_missing ? "EDE and TDE"
+                            : ready->elbow_missing                     ? "EDE"
+                                                                       : "TDE";
+      health.ReportProblem(missing + " result for frame " +
+                           std::to_string(ready->report.frame_index) + " missing");
+    }
+  }
+}
+
+// Takes every result that has arrived into the assembler; a result for a frame already declared
+// missing is counted late.
+void CollectResults(dds_entity_t elbow_reader, dds_entity_t tee_reader, ReportAssembler& assembler,
+                    HealthReporter& health, etde_msg_ElbowEstimate& elbow,
+                    etde_msg_TeeEstimate& tee) {
+  dds_sample_info_t info;
+  while (TakeNext(elbow_reader, &elbow, info)) {
+    if (info.valid_data && !assembler.AddElbow(ElbowFromWire(elbow))) health.CountLate();
+  }
+  while (TakeNext(tee_reader, &tee, info)) {
+    if (info.valid_data && !assembler.AddTee(TeeFromWire(tee))) health.CountLate();
+  }
+}
+
+int RunPose(const CommonOptions& options) {
+  const etde::Params params = options.LoadParams();
+  if (options.print_qos) {
+    PrintQosTable(FramePeriod(params));
+    return 0;
+  }
+  InstallStopHandlers();
+  const double period_s = FramePeriod(params);
+
+  Participant participant(options.Domain(), period_s);
+  const dds_entity_t frame_reader = participant.CreateReader(Topic::kFrame);
+  const dds_entity_t elbow_reader = participant.CreateReader(Topic::kElbowEstimate);
+  const dds_entity_t tee_reader = participant.CreateReader(Topic::kTeeEstimate);
+  const Writers writers{
+      participant.CreateWriter(Topic::kPose), participant.CreateWriter(Topic::kElbowWork),
+      participant.CreateWriter(Topic::kTeeWork), participant.CreateWriter(Topic::kReport)};
+  HealthReporter health(participant, "pose");
+  health.Watch(frame_reader, true, "frames");
+  health.Watch(elbow_reader, true, "EDE estimates");
+  health.Watch(tee_reader, true, "TDE estimates");
+  health.Watch(writers.report, false, "reports");
+  ReaderWaitSet waitset(participant.handle(), {frame_reader, elbow_reader, tee_reader});
+
+  // Everything the loop touches is allocated here (core: no allocation per frame).
+  etde::PipePoseEstimator pose_estimator(params);
+  etde::EtdePartitioner partitioner(params);
+  etde::ElbowWorkItem elbow_item;
+  etde::TeeWorkItem tee_item;
+  partitioner.ReserveWorkItems(elbow_item, tee_item);
+  etde::Frame frame;
+  ReportAssembler assembler;
+  etde_msg_PointCloudFrame frame_msg{};
+  etde_msg_ElbowEstimate elbow_msg{};
+  etde_msg_TeeEstimate tee_msg{};
+  etde_msg_PoseEstimate pose_msg{};
+  etde_msg_ElbowWorkItem elbow_work_msg{};
+  etde_msg_TeeWorkItem tee_work_msg{};
+  etde_msg_FrameReport report_msg{};
+  dds_sample_info_t info;
+  bool have_last = false;
+  std::uint64_t last_index = 0;
+  const auto give_up_ns = static_cast<std::int64_t>(2.0 * period_s * 1e9);
+  std::fprintf(stderr, "etde-pose: running (domain %d, frame period %.0f ms)\n", options.Domain(),
+               period_s * 1e3);
+
+  while (!StopRequested()) {
+    waitset.Wait(DDS_MSECS(20));
+    CollectResults(elbow_reader, tee_reader, assembler, health, elbow_msg, tee_msg);
+    PublishReady(assembler, writers, health, report_msg);
+
+    while (TakeNext(frame_reader, &frame_msg, info)) {
+      if (!info.valid_data) continue;
+      const SampleCheck check = CheckFrame(frame_msg);
+      if (check != SampleCheck::kOk) {
+        health.CountRejected();
+        health.ReportProblem("rejected frame " + std::to_string(frame_msg.frame_index) + ": " +
+                             std::string(ToString(check)));
+        continue;
+      }
+      if (have_last && frame_msg.frame_index > last_index + 1) {
+        health.CountDropped(frame_msg.frame_index - last_index - 1);  // keep-last overwrote them
+      }
+      if (have_last && frame_msg.frame_index <= last_index) {
+        pose_estimator.Reset();  // the stream restarted (camera looped or was restarted)
+      }
+      have_last = true;
+      last_index = frame_msg.frame_index;
+
+      const std::int64_t t0 = MonotonicNs();
+      WireToFrame(frame_msg, frame);
+      const etde::PoseResult& pose = pose_estimator.Estimate(frame);  // §4.1
+      pose_msg.frame_index = frame.meta.index;
+      pose_msg.stamp_ns = frame.meta.stamp_ns;
+      pose_msg.odometer_m = frame.meta.odometer_m;
+      PoseToWire(pose, pose_msg.result);
+      Check(dds_write(writers.pose, &pose_msg), "publishing the pose");
+      // Always partitioned and sent, as in EtdePipeline: under an untrusted pose the items are
+      // empty and EDE/TDE answer "not detected", so both paths stay in lock-step.
+      partitioner.Partition(frame, pose, elbow_item, tee_item);  // §4.2, §5
+
+      // Fig. 14: frame k-1's results are due now; whatever has not arrived is missing.
+      CollectResults(elbow_reader, tee_reader, assembler, health, elbow_msg, tee_msg);
+      assembler.ExpireBefore(frame.meta.index);
+      PublishReady(assembler, writers, health, report_msg);
+
+      WorkItemToWire(elbow_item.header, elbow_item.points, frame_msg.publish_ns,
+                     elbow_work_msg.header, elbow_work_msg.xyzi);
+      WorkItemToWire(tee_item.header, tee_item.points, frame_msg.publish_ns, tee_work_msg.header,
+                     tee_work_msg.xyzi);
+      const std::int64_t t1 = MonotonicNs();
+      assembler.Open(frame.meta, pose, /*work_sent=*/true, frame_msg.publish_ns, t1);
+      Check(dds_write(writers.elbow_work, &elbow_work_msg), "sending the elbow work item");
+      Check(dds_write(writers.tee_work, &tee_work_msg), "sending the tee work item");
+      health.RecordProcessing(static_cast<double>(t1 - t0) * 1e-9);
+    }
+
+    // No next frame (camera stopped or stalled): give results two frame periods at most.
+    assembler.ExpireOpenedBefore(MonotonicNs() - give_up_ns);
+    PublishReady(assembler, writers, health, report_msg);
+    health.Poll();
+  }
+
+  health.PublishStopping();
+  dds_sample_free(&frame_msg, &etde_msg_PointCloudFrame_desc, DDS_FREE_CONTENTS);
+  std::fprintf(stderr, "etde-pose: stopped\n");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "etde-pose: the ETDE process (§5, Fig. 14) over DDS: pose and pipe estimation (§4.1),\n"
+      "partition into elbow/tee work items, and fusion of EDE/TDE results into reports.\n"
+      "Reads etde/frame, etde/estimate/{elbow,tee}; publishes etde/pose, etde/work/{elbow,tee},\n"
+      "etde/report and etde/health."};
+  CommonOptions options;
+  AddCommonOptions(app, options);
+  if (const int rc = ParseCommandLine(app, argc, argv); rc >= 0) return rc;
+  return etde::io::RunReportingErrors("etde-pose", [&] { return RunPose(options); });
+}

@@ -1,0 +1,19 @@
+# The prototype with the multipath range bias on (elbow extrados, tee opening), §6.3.2.
+name: multipath
+pipe:
+  d_max_m: 0.4842
+  d_min_m: 0.4842
+  ovality_angle_deg: 0
+segments:
+  - {type: straight, length_m: 6.0}
+  - {type: elbow, bend_radius_m: 0.762, bend_angle_deg: 90, direction_deg: 0}
+  - {type: straight, length_m: 6.0}
+  - {type: tee, tee_type: smooth, branch_radius_m: 0.2421, direction_deg: 0, branch_length_m: 6.0}
+  - {type: straight, length_m: 6.0}
+trajectory:
+  speed_m_s: 0.5
+  roll_deg: 0
+camera:
+  rate_hz: 10
+physics:
+  multipath: {enabled: true, bias_m: 0.03, noise_factor: 1.0}

@@ -1,0 +1,46 @@
+#include "etde/partition.h"
+
+#include <algorithm>
+
+#include "etde/scs_transform.h"
+#include "etde/wall_model.h"
+
+namespace etde {
+
+EtdePartitioner::EtdePartitioner(const Params& params) : params_(params) {}
+
+void EtdePartitioner::ReserveWorkItems(ElbowWorkItem& elbow, TeeWorkItem& tee) const {
+  // At most one point in N_p of a full frame survives the skipping (§5).
+  const std::size_t pixels = static_cast<std::size_t>(params_.camera.width) *
+                             static_cast<std::size_t>(params_.camera.height);
+  const std::size_t capacity =
+      pixels / static_cast<std::size_t>(std::max(1, params_.point_skip)) + 1;
+  elbow.points.Reserve(capacity);
+  tee.points.Reserve(capacity);
+}
+
+void EtdePartitioner::Partition(const Frame& frame, const PoseResult& pose, ElbowWorkItem& elbow,
+                                TeeWorkItem& tee) const {
+  WorkItemHeader header;
+  header.frame_index = frame.meta.index;
+  header.stamp_ns = frame.meta.stamp_ns;
+  header.odometer_m = frame.meta.odometer_m;
+  header.pose_ok = pose.ok();
+  header.pipe = PipeSection{pose.pose.d_max, pose.pose.d_min, pose.pose.ovality_angle};
+  elbow.header = header;
+  tee.header = header;
+  elbow.points.Clear();
+  tee.points.Clear();
+  if (!pose.ok()) return;  // untrusted pose: empty items, EDE/TDE report nothing
+
+  // The elbow path gets every skipped point of the ETDE band (its direction needs whole rings);
+  // the tee path only the outer outliers (§4.2: a tee makes no inner outliers).
+  TransformToScs(frame, pose.pose, params_.point_skip, params_.bands.etde_near_m,
+                 params_.bands.etde_far_m, elbow.points);
+  const EllipticWall wall(header.pipe);
+  const double margin = params_.detection.wall_margin_m;
+  for (const ScsPoint& p : elbow.points)
+    if (wall.RadialOffset(p.y, p.z) > margin) tee.points.Push(p);
+}
+
+}  // namespace etde

@@ -1,0 +1,189 @@
+// §4.1: band sampling → robust elliptic-cylinder fit → roll from gravity (SPPE) → β.
+#include "etde/pose_estimator.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+
+#include "etde/band_sampling.h"
+#include "etde/pose_fit.h"
+
+namespace etde {
+
+namespace {
+
+// Fewest points per band: a circle needs 3, and the axis needs both bands.
+constexpr int kMinPointsPerBand = 3;
+// After the first solve the inlier threshold adapts to the fit's own spread: kMadFactor robust
+// standard deviations (1.4826·median |r|), at least kMinThreshold, at most outlier_threshold_m.
+// With Gaussian noise 4σ keeps 99.99 % of the wall points; being symmetric, the cut adds no bias
+// to the along-ray fit.
+constexpr double kMadFactor = 4.0;
+constexpr double kMinThresholdM = 0.001;
+// Gate-and-solve rounds per fit; each later round starts from the previous solution (2–3 LM
+// iterations), then a last gate counts the inliers.
+constexpr int kSolves = 3;
+// Roll continuity from the previous frame's Z when gravity is unusable: any non-degenerate
+// previous Z will do (it is perpendicular to the previous axis, so never near the new one).
+constexpr double kContinuityMinSin = 0.1;
+
+}  // namespace
+
+struct PipePoseEstimator::Impl {
+  explicit Impl(const Params& p)
+      : params(p), fitter(CylinderFitter::Create(std::min(p.pose.num_points, kMaxPosePoints))) {}
+
+  PoseStatus RobustFit(EllipticCylinder& model);
+  bool Plausible(const EllipticCylinder& model) const;
+  const PoseResult& Fail(PoseStatus status) {
+    result.status = status;
+    result.pose = PipePose{};
+    return result;
+  }
+
+  Params params;
+  SampleSet samples;
+  std::unique_ptr<CylinderFitter> fitter;
+  std::array<double, kMaxPosePoints> residuals{};
+  std::array<double, kMaxPosePoints> scratch{};
+  std::array<double, kMaxPosePoints> sigma{};  // relative range noise of each sample
+  bool has_previous = false;
+  EllipticCylinder previous;  // last trusted model, roll-aligned (its rotation is the SCS's)
+  PoseResult result;
+};
+
+// Gate-and-solve rounds on the same samples: (1) gate the points by their residual under the
+// start model (at least pose.outlier_threshold_m) and solve; (2..kSolves) re-gate with the
+// adaptive threshold of the current solution and solve again from it; finally count the inliers
+// of the final model. A minority of wrong points (flying pixels, dropouts' neighbours, a
+// feature's start inside a band) is removed by the gates; the symmetric cut does not bias the
+// along-ray fit.
+PoseStatus PipePoseEstimator::Impl::RobustFit(EllipticCylinder& model) {
+  const PoseParams& pp = params.pose;
+  const int n = std::min(samples.count, fitter->capacity());
+  const bool weighted = pp.residual == PoseResidual::kAlongRay && pp.weight_by_amplitude;
+  fitter->SetPoints(samples);
+  result.iterations = 0;
+  for (int stage = 0; stage <= kSolves; ++stage) {
+    fitter->Residuals(model, pp.residual, residuals.data());
+    // Expected range noise of each point under the current model, relative to the median point
+    // (1 when unweighted): the normalised residual z = r/σ is what the gates compare.
+    for (int i = 0; i < n; ++i) {
+      sigma[i] = weighted ? RangeNoiseScale(model, samples.samples[i].point.cast<double>()) : 1.0;
+      scratch[i] = sigma[i];
+    }
+    if (weighted) {
+      std::nth_element(scratch.begin(), scratch.begin() + n / 2, scratch.begin() + n);
+      const double median_sigma = scratch[n / 2];
+      for (int i = 0; i < n; ++i) sigma[i] /= median_sigma;
+    }
+    for (int i = 0; i < n; ++i) {
+      // The first gate is on the plain residual: the start model's noise weights are not
+      // trusted yet (a rough start makes grazing far points look noisier than they are).
+      const double z = stage == 0 ? residuals[i] : residuals[i] / sigma[i];
+      scratch[i] = std::isfinite(z) ? std::abs(z) : 1e9;
+    }
+    std::nth_element(scratch.begin(), scratch.begin() + n / 2, scratch.begin() + n);
+    const double spread = kMadFactor * 1.4826 * scratch[n / 2];
+    // The start model may be rough (a closed-form start is a few mm off in radius, which is
+    // several times that in range at grazing rays), so the first gate is never tighter than
+    // outlier_threshold_m; later gates are never looser, and never pass a point farther than
+    // outlier_threshold_m whatever its expected noise.
+    const double z_threshold = stage == 0
+                                   ? std::max(spread, pp.outlier_threshold_m)
+                                   : std::clamp(spread, kMinThresholdM, pp.outlier_threshold_m);
+    const double r_threshold = stage == 0 ? z_threshold : pp.outlier_threshold_m;
+    int kept = 0;
+    double sum_sq = 0.0;
+    for (int i = 0; i < n; ++i) {
+      // NaN is never an inlier.
+      const bool inlier = (stage == 0 || std::abs(residuals[i] / sigma[i]) <= z_threshold) &&
+                          std::abs(residuals[i]) <= r_threshold;
+      fitter->SetWeight(i, inlier ? 1.0 / sigma[i] : 0.0);
+      if (inlier) {
+        ++kept;
+        sum_sq += residuals[i] * residuals[i];
+      }
+    }
+    result.num_inliers = kept;
+    if (kept < pp.min_inliers) return PoseStatus::kTooManyOutliers;
+    if (stage == kSolves) {
+      result.rms_residual_m = std::sqrt(sum_sq / kept);
+      break;
+    }
+    const CylinderFitSummary summary = fitter->Fit(pp.residual, pp.max_iterations, model);
+    result.iterations += summary.iterations;
+    if (!summary.converged) return PoseStatus::kNoConvergence;
+  }
+  return PoseStatus::kOk;
+}
+
+bool PipePoseEstimator::Impl::Plausible(const EllipticCylinder& model) const {
+  const PoseParams& pp = params.pose;
+  const PipePose pose = PoseFromCylinder(model);
+  const bool diameters = pose.d_min >= pp.min_diameter_m && pose.d_max <= pp.max_diameter_m;
+  const bool ovality = (pose.d_max - pose.d_min) <= pp.max_ovality * pose.d_max;
+  // The lens must be inside the pipe, and the axis ahead of the camera.
+  const bool inside = model.offset.dot(model.conic * model.offset) < 1.0;
+  return diameters && ovality && inside && model.rotation(0, 0) > 0.0;
+}
+
+PipePoseEstimator::PipePoseEstimator(const Params& params) : impl_(new Impl(params)) {}
+PipePoseEstimator::~PipePoseEstimator() {
+  delete impl_;
+}
+
+void PipePoseEstimator::Reset() {
+  impl_->has_previous = false;
+}
+
+const PoseResult& PipePoseEstimator::Estimate(const Frame& frame) {
+  Impl& s = *impl_;
+  const PoseParams& pp = s.params.pose;
+  s.result = PoseResult{};
+  SampleBandPoints(frame, pp, s.params.bands, s.samples);
+  s.result.num_sampled = s.samples.count;
+  if (s.samples.count < std::max(pp.min_inliers, 8) ||
+      s.samples.band_count[0] < kMinPointsPerBand || s.samples.band_count[1] < kMinPointsPerBand)
+    return s.Fail(PoseStatus::kTooFewPoints);
+
+  const Eigen::Vector3d gravity = frame.meta.gravity;
+  const bool has_gravity = gravity.allFinite() && gravity.norm() > 1e-6;
+
+  // Warm start from the previous trusted frame; when that fails (the pipe moved a lot, or the
+  // previous model no longer fits), the closed-form initialisation.
+  EllipticCylinder model;
+  PoseStatus status = PoseStatus::kNoConvergence;
+  if (s.has_previous) {
+    model = s.previous;
+    status = s.RobustFit(model);
+    if (status == PoseStatus::kOk && !s.Plausible(model)) status = PoseStatus::kImplausibleDiameter;
+  }
+  if (status != PoseStatus::kOk) {
+    const Eigen::Vector3d down = has_gravity ? gravity : Eigen::Vector3d::UnitZ();
+    if (!InitialCylinder(s.samples, down, pp.outlier_threshold_m, model))
+      return s.Fail(PoseStatus::kTooFewPoints);
+    status = s.RobustFit(model);
+    if (status == PoseStatus::kOk && !s.Plausible(model)) status = PoseStatus::kImplausibleDiameter;
+  }
+  if (status != PoseStatus::kOk) return s.Fail(status);
+
+  // SPPE: the geometric frame is turned about the fitted axis so Z_S points along gravity
+  // projected perpendicular to the axis. Gravity (nearly) along the axis — a vertical pipe —
+  // leaves roll to the previous trusted frame, if there is one.
+  EllipticCylinder scs;
+  const bool aligned =
+      (has_gravity && AlignRollTo(model, gravity, std::sin(pp.min_gravity_angle), scs)) ||
+      (s.has_previous &&
+       AlignRollTo(model, s.previous.rotation.row(2).transpose(), kContinuityMinSin, scs));
+  if (!aligned) return s.Fail(PoseStatus::kNoGravity);
+
+  s.result.status = PoseStatus::kOk;
+  s.result.pose = PoseFromCylinder(scs);
+  s.previous = scs;
+  s.has_previous = true;
+  return s.result;
+}
+
+}  // namespace etde

@@ -1,0 +1,26 @@
+# DDS component tests: conversions and coordination (fast units), then the multi-process
+# integration tests (label dds, run serially: they time frames on a shared machine).
+etde_add_test(test_dds_convert SOURCES convert_test.cc LIBS etde_dds LABELS dds)
+etde_add_test(test_dds_report_assembler SOURCES report_assembler_test.cc LIBS etde_dds LABELS dds)
+
+add_library(etde_dds_test_harness STATIC harness.cc)
+target_include_directories(etde_dds_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(etde_dds_test_harness PUBLIC etde_dds PRIVATE etde_warnings)
+target_compile_definitions(etde_dds_test_harness PRIVATE
+  ETDE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  ETDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ETDE_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+
+# Multi-process tests: each uses its own domain id and the loopback profile, starts and stops
+# every process it needs. RUN_SERIAL: they time frames and processes on a shared machine.
+function(etde_dds_integration_test name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE etde_dds_test_harness ${ARGN} GTest::gtest
+                        GTest::gtest_main etde_warnings)
+  add_dependencies(${name} etde-camera etde-pose etde-elbow etde-tee etde-monitor etde-sim
+                   etde-offline)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS dds RUN_SERIAL TRUE TIMEOUT 120)
+endfunction()
+etde_dds_integration_test(test_dds_pipeline pipeline_equality_test.cc etde_report_json)
+etde_dds_integration_test(test_dds_faults fault_test.cc)

@@ -1,0 +1,159 @@
+#include "harness.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <thread>
+
+namespace etde::dds::test {
+
+pid_t ProcessGroup::Start(const std::string& exe, const std::vector<std::string>& args,
+                          const std::string& log) {
+  const std::string path = BinDir() + "/" + exe;
+  std::vector<std::string> argv_s = {path};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);  // own group: a kill reaches everything it may have started
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+      close(fd);
+    }
+    execv(path.c_str(), argv.data());
+    std::perror(path.c_str());
+    _exit(127);
+  }
+  if (pid > 0) {
+    setpgid(pid, pid);  // also here, so the group exists before we might signal it
+    children_[pid] = true;
+  }
+  return pid;
+}
+
+void ProcessGroup::Kill(pid_t pid, int sig) {
+  if (children_.count(pid) && children_[pid]) ::kill(-pid, sig);
+}
+
+int ProcessGroup::Wait(pid_t pid, double timeout_s) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (true) {
+    int status = 0;
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) {
+      children_[pid] = false;
+      if (WIFEXITED(status)) return WEXITSTATUS(status);
+      if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+      return -1;
+    }
+    if (r < 0) return -1;
+    if (std::chrono::steady_clock::now() >= until) return -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+bool ProcessGroup::Running(pid_t pid) {
+  if (!children_.count(pid) || !children_[pid]) return false;
+  int status = 0;
+  const pid_t r = waitpid(pid, &status, WNOHANG);
+  if (r == pid) {
+    children_[pid] = false;
+    return false;
+  }
+  return r == 0;
+}
+
+void ProcessGroup::StopAll() {
+  for (auto& [pid, live] : children_) {
+    if (live) ::kill(-pid, SIGTERM);
+  }
+  for (auto& [pid, live] : children_) {
+    if (live && Wait(pid, 3.0) == -1) {
+      ::kill(-pid, SIGKILL);
+      Wait(pid, 3.0);
+    }
+  }
+}
+
+TestDomain::TestDomain(const std::string& test_name) {
+  // Distinct per test name and per run: tests never hear each other (or a parallel build's).
+  const std::size_t h = std::hash<std::string>{}(test_name + std::to_string(getpid()));
+  domain = 1 + static_cast<int>(h % 230);
+  config = ChooseLoopbackConfig(SourceDir() + "/deploy");
+  if (!config.warning.empty()) std::fprintf(stderr, "warning: %s\n", config.warning.c_str());
+  setenv("CYCLONEDDS_URI", config.uri.c_str(), 1);
+  setenv("ETDE_DOMAIN", std::to_string(domain).c_str(), 1);
+}
+
+std::string BinDir() {
+  return ETDE_BIN_DIR;
+}
+std::string SourceDir() {
+  return ETDE_SOURCE_DIR;
+}
+
+std::string TempDir(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::path(ETDE_TEST_TMP) / (name + "-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+}  // namespace etde::dds::test
+
+#include "etde/dds/clock.h"
+#include "etde/dds/convert.h"
+#include "etde/dds/reader_waitset.h"
+
+namespace etde::dds::test {
+
+Observer::Observer(int domain, double frame_period_s)
+    : participant_(domain, frame_period_s),
+      report_reader_(participant_.CreateReader(Topic::kReport)),
+      health_reader_(participant_.CreateReader(Topic::kHealth)) {}
+
+Observer::~Observer() = default;
+
+std::int64_t Observer::Now() {
+  return MonotonicNs();
+}
+
+void Observer::Pump(double seconds) {
+  const std::int64_t until = Now() + static_cast<std::int64_t>(seconds * 1e9);
+  dds_sample_info_t info;
+  do {
+    bool any = false;
+    while (TakeNext(report_reader_, &report_msg_, info)) {
+      any = true;
+      if (info.valid_data) {
+        reports.push_back({ReportFromWire(report_msg_), Now(), report_msg_.publish_ns});
+      }
+    }
+    while (TakeNext(health_reader_, &health_msg_, info)) {
+      any = true;
+      if (info.valid_data) health.push_back({health_msg_, Now()});
+    }
+    if (!any && Now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  } while (Now() < until);
+}
+
+const etde_msg_Health* Observer::LatestHealth(const std::string& component) const {
+  for (auto it = health.rbegin(); it != health.rend(); ++it) {
+    if (component == it->health.component) return &it->health;
+  }
+  return nullptr;
+}
+
+}  // namespace etde::dds::test

@@ -1,0 +1,102 @@
+// What the DDS integration tests share: child processes that cannot outlive the test (each in
+// its own process group, SIGTERM then SIGKILL on teardown, even when an assertion fails), a
+// domain id of the test's own, the loopback Cyclone profile, and in-process subscribers.
+#pragma once
+
+#include <sys/types.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "etde/dds/loopback_config.h"
+
+namespace etde::dds::test {
+
+class ProcessGroup {
+ public:
+  ProcessGroup() = default;
+  ~ProcessGroup() { StopAll(); }
+  ProcessGroup(const ProcessGroup&) = delete;
+  ProcessGroup& operator=(const ProcessGroup&) = delete;
+
+  // Starts bin_dir/`exe` with `args`; stdout and stderr go to `log`. Returns the pid.
+  pid_t Start(const std::string& exe, const std::vector<std::string>& args, const std::string& log);
+  void Kill(pid_t pid, int sig);
+  // Waits up to `timeout_s` for `pid` to exit; returns its exit code, or -1 on timeout, or
+  // 128 + signal when it was killed.
+  int Wait(pid_t pid, double timeout_s);
+  bool Running(pid_t pid);
+  // SIGTERM to every group still running, SIGKILL after 3 s; reaps them all.
+  void StopAll();
+
+ private:
+  std::map<pid_t, bool> children_;  // pid -> still to reap
+};
+
+// A domain id in 1..230 derived from the test's name (distinct tests, distinct domains), and
+// the environment (CYCLONEDDS_URI, ETDE_DOMAIN) set for this process and its children.
+struct TestDomain {
+  int domain = 0;
+  LoopbackConfig config;
+  explicit TestDomain(const std::string& test_name);
+};
+
+std::string BinDir();                          // where the component executables are
+std::string SourceDir();                       // the source tree
+std::string TempDir(const std::string& name);  // fresh, empty directory under the build tree
+
+}  // namespace etde::dds::test
+
+#include <cstdint>
+#include <memory>
+
+#include "etde/dds/participant.h"
+#include "etde/estimates.h"
+#include "etde_msgs.h"
+
+namespace etde::dds::test {
+
+// The test's own view of the bus: every report and health sample, with arrival time.
+class Observer {
+ public:
+  struct Report {
+    FrameReport report;
+    std::int64_t received_mono_ns;
+    std::int64_t publish_ns;
+  };
+  struct HealthSample {
+    etde_msg_Health health;
+    std::int64_t received_mono_ns;
+  };
+  explicit Observer(int domain, double frame_period_s = 0.1);
+  ~Observer();
+  // Takes whatever has arrived for `seconds` (0: just what is there now).
+  void Pump(double seconds);
+  // Pumps until `predicate()` holds or `timeout_s` passes; returns whether it held.
+  template <typename Pred>
+  bool PumpUntil(Pred predicate, double timeout_s) {
+    const std::int64_t until = Now() + static_cast<std::int64_t>(timeout_s * 1e9);
+    while (!predicate()) {
+      if (Now() >= until) return false;
+      Pump(0.02);
+    }
+    return true;
+  }
+  // Latest health of `component` (nullptr before any).
+  const etde_msg_Health* LatestHealth(const std::string& component) const;
+  static std::int64_t Now();
+
+  Participant& participant() { return participant_; }
+  std::vector<Report> reports;
+  std::vector<HealthSample> health;
+
+ private:
+  Participant participant_;
+  dds_entity_t report_reader_;
+  dds_entity_t health_reader_;
+  etde_msg_FrameReport report_msg_{};
+  etde_msg_Health health_msg_{};
+};
+
+}  // namespace etde::dds::test

@@ -1,0 +1,492 @@
+// Recording I/O: write → read round trips for every cloud format, organized and not, NaN kept;
+// optical ↔ camera conversion; and missing, truncated or corrupt files and bad frames.csv rows
+// give an IoError naming the file, never a crash or an empty frame.
+#include "etde/io/recording.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <tuple>
+
+#include "etde/io/errors.h"
+
+namespace etde::io {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// A frame with random points (full float precision), every 7th point invalid (NaN).
+Frame MakeFrame(std::uint32_t width, std::uint32_t height, std::uint64_t index) {
+  std::mt19937 rng(static_cast<std::uint32_t>(1234 + index));
+  std::uniform_real_distribution<float> coord(-3.0f, 3.0f);
+  std::uniform_real_distribution<float> intensity(0.0f, 4000.0f);
+  Frame f;
+  f.width = width;
+  f.height = height;
+  f.points.resize(static_cast<std::size_t>(width) * height);
+  for (std::size_t i = 0; i < f.points.size(); ++i) {
+    if (i % 7 == 3) {
+      f.points[i] = {kNaN, kNaN, kNaN, intensity(rng)};
+    } else {
+      f.points[i] = {coord(rng), coord(rng), coord(rng), intensity(rng)};
+    }
+  }
+  f.meta.index = index;
+  f.meta.odometer_m = 0.1 * static_cast<double>(index) + 1.0 / 3.0;
+  f.meta.gravity = Eigen::Vector3d(0.1, 0.2 * static_cast<double>(index), 1.0).normalized();
+  f.meta.has_stamp = index % 2 == 0;
+  f.meta.stamp_ns = f.meta.has_stamp ? 1'700'000'000'000'000'000LL + 100'000'000LL * index : 0;
+  return f;
+}
+
+// Bitwise equal floats, so NaN equals NaN and -0 differs from 0.
+bool SameFloat(float a, float b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+::testing::AssertionResult SamePoints(const Frame& a, const Frame& b) {
+  if (a.width != b.width || a.height != b.height || a.points.size() != b.points.size()) {
+    return ::testing::AssertionFailure()
+           << "size " << a.width << "x" << a.height << " vs " << b.width << "x" << b.height;
+  }
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    const PointXYZI& p = a.points[i];
+    const PointXYZI& q = b.points[i];
+    const bool same =
+        p.valid() == q.valid() && SameFloat(p.intensity, q.intensity) &&
+        (!p.valid() || (SameFloat(p.x, q.x) && SameFloat(p.y, q.y) && SameFloat(p.z, q.z)));
+    if (!same) {
+      return ::testing::AssertionFailure()
+             << "point " << i << ": (" << p.x << " " << p.y << " " << p.z << " " << p.intensity
+             << ") vs (" << q.x << " " << q.y << " " << q.z << " " << q.intensity << ")";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+class TempDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+    dir_ = fs::temp_directory_path() / ("etde_rec_test_" + std::to_string(::getpid()) + "_" + name);
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  static std::string ReadText(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  static void WriteText(const fs::path& file, const std::string& text) {
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << text;
+  }
+  // The IoError message `body` throws; fails the test when it throws nothing.
+  template <typename Body>
+  static std::string IoErrorOf(Body&& body) {
+    try {
+      body();
+    } catch (const IoError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "no IoError";
+    return {};
+  }
+
+  fs::path dir_;
+};
+
+// --------------------------------------------------------------------------------------------
+// Round trips
+
+using RoundTripParam = std::tuple<CloudFormat, bool /*organized*/>;
+class RoundTrip : public TempDir, public ::testing::WithParamInterface<RoundTripParam> {};
+
+TEST_P(RoundTrip, WriteThenReadGivesTheSameFrames) {
+  const auto [format, organized] = GetParam();
+  const std::uint32_t width = organized ? 64 : 64 * 48;
+  const std::uint32_t height = organized ? 48 : 1;
+  std::vector<Frame> written;
+  {
+    RecordingWriter writer(dir_, format);
+    for (std::uint64_t i : {0, 1, 5}) {
+      written.push_back(MakeFrame(width, height, i));
+      writer.Write(written.back());
+    }
+    writer.Close();
+  }
+  RecordingReader reader(dir_);
+  ASSERT_EQ(reader.size(), written.size());
+  Frame frame;
+  for (std::size_t i = 0; i < written.size(); ++i) {
+    reader.Read(i, frame);
+    EXPECT_TRUE(SamePoints(frame, written[i])) << "frame " << i;
+    EXPECT_EQ(frame.organized(), organized);
+    EXPECT_EQ(frame.meta.index, written[i].meta.index);
+    EXPECT_EQ(frame.meta.odometer_m, written[i].meta.odometer_m);
+    EXPECT_EQ(frame.meta.has_stamp, written[i].meta.has_stamp);
+    EXPECT_EQ(frame.meta.stamp_ns, written[i].meta.stamp_ns);
+    EXPECT_NEAR((frame.meta.gravity - written[i].meta.gravity).norm(), 0.0, 1e-15);
+    EXPECT_EQ(reader.file(i), (dir_ / ("frame_00000" + std::to_string(written[i].meta.index) + "." +
+                                       std::string(CloudFileExtension(format))))
+                                  .string());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllFormats, RoundTrip,
+    ::testing::Combine(::testing::Values(CloudFormat::kPcdBinary, CloudFormat::kPcdAscii,
+                                         CloudFormat::kPcdBinaryCompressed, CloudFormat::kPly),
+                       ::testing::Bool()),
+    [](const ::testing::TestParamInfo<RoundTripParam>& info) {
+      return std::string(CloudFormatName(std::get<0>(info.param))) +
+             (std::get<1>(info.param) ? "_organized" : "_unorganized");
+    });
+
+TEST_F(TempDir, AllInvalidFrameKeepsItsSize) {
+  Frame f = MakeFrame(8, 6, 0);
+  for (PointXYZI& p : f.points) p = {kNaN, kNaN, kNaN, 0.0f};
+  for (CloudFormat format : {CloudFormat::kPcdBinary, CloudFormat::kPcdAscii,
+                             CloudFormat::kPcdBinaryCompressed, CloudFormat::kPly}) {
+    const fs::path file = dir_ / ("all_nan." + std::string(CloudFileExtension(format)));
+    WriteCloudFile(file, f, format);
+    Frame back;
+    ReadCloudFile(file, back);
+    EXPECT_TRUE(SamePoints(back, f)) << CloudFormatName(format);
+  }
+}
+
+TEST_F(TempDir, ReadReusesThePointBuffer) {
+  {
+    RecordingWriter writer(dir_);
+    writer.Write(MakeFrame(16, 12, 0));
+    writer.Write(MakeFrame(16, 12, 1));
+  }
+  RecordingReader reader(dir_);
+  Frame frame;
+  reader.Read(0, frame);
+  const PointXYZI* buffer = frame.points.data();
+  reader.Read(1, frame);
+  EXPECT_EQ(frame.points.data(), buffer);
+  EXPECT_EQ(frame.meta.index, 1u);
+}
+
+TEST_F(TempDir, RowsAreOnDiskBeforeClose) {
+  RecordingWriter writer(dir_);
+  writer.Write(MakeFrame(4, 3, 0));
+  writer.Write(MakeFrame(4, 3, 1));
+  // Not closed: a reader (another process after a crash) already sees both frames.
+  RecordingReader reader(dir_);
+  EXPECT_EQ(reader.size(), 2u);
+  EXPECT_FALSE(fs::exists(dir_ / "frame_000001.pcd.partial"));
+}
+
+TEST_F(TempDir, WriterRejectsNonIncreasingIndex) {
+  RecordingWriter writer(dir_);
+  writer.Write(MakeFrame(4, 3, 2));
+  EXPECT_THAT(IoErrorOf([&] { writer.Write(MakeFrame(4, 3, 2)); }),
+              HasSubstr("frame index 2 does not increase"));
+}
+
+// --------------------------------------------------------------------------------------------
+// Optical ↔ camera (conventions.md: X_C = z_O, Y_C = x_O, Z_C = y_O)
+
+TEST_F(TempDir, OpticalRecordingIsConvertedToCameraOnRead) {
+  // Hand-made optical-frame recording: a point 2 m ahead (z_O), 0.5 m right (x_O), 0.25 m down
+  // (y_O); gravity straight down in the optical frame is +y_O.
+  Frame optical;
+  optical.width = 2;
+  optical.height = 1;
+  optical.points = {{0.5f, 0.25f, 2.0f, 7.0f}, {kNaN, kNaN, kNaN, 1.0f}};
+  WriteCloudFile(dir_ / "a.pcd", optical, CloudFormat::kPcdBinary);
+  WriteText(dir_ / "frames.csv",
+            "index,file,odometer_m,gravity_x,gravity_y,gravity_z\n0,a.pcd,3.5,0,9.81,0\n");
+  RecordingReader reader(dir_, PointFrame::kOptical);
+  Frame frame;
+  reader.Read(0, frame);
+  ASSERT_EQ(frame.size(), 2u);
+  EXPECT_EQ(frame.points[0].x, 2.0f);   // forward
+  EXPECT_EQ(frame.points[0].y, 0.5f);   // right
+  EXPECT_EQ(frame.points[0].z, 0.25f);  // down
+  EXPECT_EQ(frame.points[0].intensity, 7.0f);
+  EXPECT_FALSE(frame.points[1].valid());
+  EXPECT_EQ(frame.meta.gravity, Eigen::Vector3d(0, 0, 1));  // +Z_C, normalised
+  EXPECT_EQ(frame.meta.odometer_m, 3.5);
+
+  // The same directory read as camera-frame data is taken literally.
+  RecordingReader literal(dir_, PointFrame::kCamera);
+  literal.Read(0, frame);
+  EXPECT_EQ(frame.points[0].x, 0.5f);
+  EXPECT_EQ(frame.meta.gravity, Eigen::Vector3d(0, 1, 0));
+}
+
+TEST_F(TempDir, WritingInOpticalStoresOpticalAndReadsBackCamera) {
+  Frame camera = MakeFrame(8, 6, 0);
+  camera.points[0] = {2.0f, 0.5f, 0.25f, 3.0f};  // X forward, Y right, Z down
+  camera.meta.gravity = Eigen::Vector3d(0, 0, 1);
+  {
+    RecordingWriter writer(dir_, CloudFormat::kPly, PointFrame::kOptical);
+    writer.Write(camera);
+  }
+  Frame raw;
+  ReadCloudFile(dir_ / "frame_000000.ply", raw);
+  EXPECT_EQ(raw.points[0].x, 0.5f);   // x_O = Y_C
+  EXPECT_EQ(raw.points[0].y, 0.25f);  // y_O = Z_C
+  EXPECT_EQ(raw.points[0].z, 2.0f);   // z_O = X_C
+  EXPECT_THAT(ReadText(dir_ / "frames.csv"),
+              HasSubstr(",frame_000000.ply,0.3333333333333333,0,1,0,"));
+
+  RecordingReader reader(dir_, PointFrame::kOptical);
+  Frame back;
+  reader.Read(0, back);
+  EXPECT_TRUE(SamePoints(back, camera));
+  EXPECT_EQ(back.meta.gravity, camera.meta.gravity);
+}
+
+// --------------------------------------------------------------------------------------------
+// Bad cloud files
+
+class BadCloud : public TempDir {
+ protected:
+  fs::path Good(CloudFormat format, const std::string& name) {
+    const fs::path file = dir_ / name;
+    WriteCloudFile(file, MakeFrame(64, 48, 0), format);
+    return file;
+  }
+  static void Truncate(const fs::path& file, std::uintmax_t keep) { fs::resize_file(file, keep); }
+  std::string ReadError(const fs::path& file) {
+    return IoErrorOf([&] {
+      Frame f;
+      ReadCloudFile(file, f);
+    });
+  }
+};
+
+TEST_F(BadCloud, MissingAndEmptyFiles) {
+  EXPECT_THAT(ReadError(dir_ / "absent.pcd"), HasSubstr("absent.pcd: no such file"));
+  WriteText(dir_ / "empty.pcd", "");
+  EXPECT_THAT(ReadError(dir_ / "empty.pcd"), HasSubstr("empty.pcd: empty file"));
+  EXPECT_THAT(ReadError(dir_), HasSubstr("not a regular file"));
+}
+
+TEST_F(BadCloud, GarbageIsNotAPcd) {
+  WriteText(dir_ / "garbage.pcd", "this is not a point cloud\n\x01\x02\x03");
+  EXPECT_THAT(ReadError(dir_ / "garbage.pcd"), HasSubstr("garbage.pcd: not a valid PCD file"));
+}
+
+TEST_F(BadCloud, TruncatedBinaryPcd) {
+  const fs::path file = Good(CloudFormat::kPcdBinary, "cut.pcd");
+  const auto size = fs::file_size(file);
+  for (std::uintmax_t keep : {size - 1, size / 2, std::uintmax_t{300}, std::uintmax_t{40}}) {
+    Truncate(file, keep);
+    const std::string e = ReadError(file);
+    EXPECT_THAT(e, HasSubstr(file.string() + ": ")) << keep;
+    EXPECT_TRUE(e.find("truncated") != std::string::npos ||
+                e.find("not a valid") != std::string::npos)
+        << e;
+  }
+}
+
+TEST_F(BadCloud, PaddedBinaryPcdIsRead) {
+  // PCL 1.13 itself pads binary PCD files (by a page); such files are valid.
+  const fs::path file = Good(CloudFormat::kPcdBinary, "long.pcd");
+  std::ofstream(file, std::ios::binary | std::ios::app) << std::string(4096, '\0');
+  Frame f;
+  ReadCloudFile(file, f);
+  EXPECT_TRUE(SamePoints(f, MakeFrame(64, 48, 0)));
+}
+
+TEST_F(BadCloud, TruncatedCompressedPcd) {
+  const fs::path file = Good(CloudFormat::kPcdBinaryCompressed, "cut.pcd");
+  const auto size = fs::file_size(file);
+  Truncate(file, size - 10);
+  EXPECT_THAT(ReadError(file), HasSubstr("cut.pcd: compressed point data is"));
+}
+
+TEST_F(BadCloud, CorruptCompressedPcd) {
+  const fs::path file = Good(CloudFormat::kPcdBinaryCompressed, "bad.pcd");
+  std::string text = ReadText(file);
+  const std::size_t data = text.find("DATA binary_compressed\n") + 23;
+  for (std::size_t i = data + 8; i < text.size(); i += 3) text[i] = static_cast<char>(0xff);
+  WriteText(file, text);
+  EXPECT_THAT(ReadError(file), HasSubstr("bad.pcd: "));
+}
+
+TEST_F(BadCloud, TruncatedAndCorruptAsciiPcd) {
+  const fs::path file = Good(CloudFormat::kPcdAscii, "ascii.pcd");
+  const std::string text = ReadText(file);
+  WriteText(file, text.substr(0, text.size() * 2 / 3));
+  EXPECT_THAT(ReadError(file), HasSubstr("ascii.pcd: point data line"));   // cut mid-line
+  WriteText(file, text.substr(0, text.rfind('\n', text.size() - 2) + 1));  // one line short
+  EXPECT_THAT(ReadError(file), HasSubstr("ascii.pcd: holds 3071 point lines where the header "
+                                         "declares 3072"));
+  std::string corrupt = text;
+  corrupt[corrupt.find("DATA ascii\n") + 11] = '#';
+  WriteText(file, corrupt);
+  EXPECT_THAT(ReadError(file), HasSubstr("is not a number"));
+}
+
+TEST_F(BadCloud, HeaderDeclaringMorePointsThanStored) {
+  const fs::path file = Good(CloudFormat::kPcdBinary, "more.pcd");
+  std::string text = ReadText(file);
+  text.replace(text.find("POINTS 3072"), 11, "POINTS 3073");
+  text.replace(text.find("WIDTH 64"), 8, "WIDTH 65");
+  WriteText(file, text);
+  EXPECT_THAT(ReadError(file), HasSubstr("more.pcd: "));
+}
+
+TEST_F(BadCloud, MissingIntensityField) {
+  WriteText(dir_ / "xyz.pcd",
+            "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+            "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n");
+  EXPECT_THAT(ReadError(dir_ / "xyz.pcd"),
+              HasSubstr("xyz.pcd: no 'intensity' field (fields present: x y z"));
+  WriteText(dir_ / "double.pcd",
+            "VERSION .7\nFIELDS x y z intensity\nSIZE 8 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+            "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3 4\n");
+  EXPECT_THAT(ReadError(dir_ / "double.pcd"), HasSubstr("field 'x' is not a single float32"));
+}
+
+TEST_F(BadCloud, ForeignFieldOrderIsRead) {
+  // Another tool's PCD with extra fields in another order is fine (fields found by name).
+  WriteText(dir_ / "other.pcd",
+            "VERSION .7\nFIELDS intensity ring z y x\nSIZE 4 4 4 4 4\nTYPE F F F F F\n"
+            "COUNT 1 1 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n"
+            "9 1 3 2 1\n8 2 nan nan nan\n");
+  Frame f;
+  ReadCloudFile(dir_ / "other.pcd", f);
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f.points[0].x, 1.0f);
+  EXPECT_EQ(f.points[0].y, 2.0f);
+  EXPECT_EQ(f.points[0].z, 3.0f);
+  EXPECT_EQ(f.points[0].intensity, 9.0f);
+  EXPECT_FALSE(f.points[1].valid());
+}
+
+TEST_F(BadCloud, AsciiPlyFromAnotherToolIsReadAndCheckedForLength) {
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float intensity\nend_header\n";
+  WriteText(dir_ / "a.ply", header + "1 2 3 4\nnan nan nan 0\n5 6 7 8\n");
+  Frame f;
+  ReadCloudFile(dir_ / "a.ply", f);
+  ASSERT_EQ(f.size(), 3u);
+  EXPECT_EQ(f.height, 1u);
+  EXPECT_EQ(f.points[2].z, 7.0f);
+  EXPECT_EQ(f.points[2].intensity, 8.0f);
+  EXPECT_FALSE(f.points[1].valid());
+  WriteText(dir_ / "short.ply", header + "1 2 3 4\nnan nan nan 0\n");
+  EXPECT_THAT(ReadError(dir_ / "short.ply"), HasSubstr("short.ply: "));
+}
+
+TEST_F(BadCloud, TruncatedAndGarbagePly) {
+  const fs::path file = Good(CloudFormat::kPly, "cut.ply");
+  const auto size = fs::file_size(file);
+  Truncate(file, size / 2);
+  EXPECT_THAT(ReadError(file), HasSubstr("cut.ply: binary PLY data is"));
+  Truncate(file, 60);
+  EXPECT_THAT(ReadError(file), HasSubstr("cut.ply: "));
+  WriteText(dir_ / "g.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n");
+  EXPECT_THAT(ReadError(dir_ / "g.ply"), HasSubstr("g.ply: PLY header has no end_header"));
+}
+
+// --------------------------------------------------------------------------------------------
+// Bad frames.csv
+
+class BadCsv : public TempDir {
+ protected:
+  void SetUp() override {
+    TempDir::SetUp();
+    WriteCloudFile(dir_ / "a.pcd", MakeFrame(4, 3, 0), CloudFormat::kPcdBinary);
+  }
+  std::string OpenError(const std::string& csv) {
+    WriteText(dir_ / "frames.csv", csv);
+    return IoErrorOf([&] { RecordingReader reader(dir_); });
+  }
+  std::string csv() const { return (dir_ / "frames.csv").string(); }
+};
+
+TEST_F(BadCsv, ColumnsByNameExtraIgnoredStampOptional) {
+  WriteText(dir_ / "frames.csv",
+            "gravity_z,extra,file,odometer_m,index,gravity_y,gravity_x\n"
+            "2,whatever,a.pcd,1.5,7,0,0\n\n");
+  RecordingReader reader(dir_);
+  ASSERT_EQ(reader.size(), 1u);
+  EXPECT_EQ(reader.meta(0).index, 7u);
+  EXPECT_EQ(reader.meta(0).odometer_m, 1.5);
+  EXPECT_EQ(reader.meta(0).gravity, Eigen::Vector3d(0, 0, 1));
+  EXPECT_FALSE(reader.meta(0).has_stamp);
+  Frame f;
+  reader.Read(0, f);
+  EXPECT_EQ(f.size(), 12u);
+}
+
+TEST_F(BadCsv, MissingFilesAndDirectories) {
+  EXPECT_THAT(IoErrorOf([&] { RecordingReader r(dir_ / "nowhere"); }),
+              HasSubstr("nowhere: not a recording directory"));
+  EXPECT_THAT(IoErrorOf([&] { RecordingReader r(dir_); }), HasSubstr("frames.csv: cannot open"));
+  EXPECT_THAT(OpenError(""), HasSubstr(csv() + ": empty file (expected a header row)"));
+}
+
+TEST_F(BadCsv, MissingRequiredColumn) {
+  EXPECT_THAT(OpenError("index,file,odometer_m,gravity_x,gravity_z\n0,a.pcd,0,0,1\n"),
+              HasSubstr(csv() + ":1: header has no column 'gravity_y'"));
+}
+
+TEST_F(BadCsv, BadNumbersNameLineAndColumn) {
+  const std::string header = "index,file,odometer_m,gravity_x,gravity_y,gravity_z,stamp_ns\n";
+  EXPECT_THAT(OpenError(header + "0,a.pcd,0,0,0,1,5\n1,a.pcd,abc,0,0,1,\n"),
+              HasSubstr(csv() + ":3: column 'odometer_m': 'abc' is not a finite number"));
+  EXPECT_THAT(OpenError(header + "x,a.pcd,0,0,0,1,\n"),
+              HasSubstr(csv() + ":2: column 'index': 'x' is not a frame number"));
+  EXPECT_THAT(OpenError(header + "0,a.pcd,0,0,0,1,1.5\n"),
+              HasSubstr(":2: column 'stamp_ns': '1.5' is not an integer"));
+  EXPECT_THAT(OpenError(header + "0,a.pcd,0,0,0\n"), HasSubstr(":2: 5 columns, the header has 7"));
+}
+
+TEST_F(BadCsv, BadGravity) {
+  const std::string header = "index,file,odometer_m,gravity_x,gravity_y,gravity_z\n";
+  EXPECT_THAT(OpenError(header + "0,a.pcd,0,0,0,0\n"),
+              HasSubstr(":2: column 'gravity_x': gravity vector is zero"));
+  EXPECT_THAT(OpenError(header + "0,a.pcd,0,nan,0,1\n"),
+              HasSubstr(":2: column 'gravity_x': 'nan' is not a finite number"));
+  WriteText(dir_ / "frames.csv", header + "0,a.pcd,0,0,3,4\n");
+  EXPECT_NEAR((RecordingReader(dir_).meta(0).gravity - Eigen::Vector3d(0, 0.6, 0.8)).norm(), 0,
+              1e-15);
+}
+
+TEST_F(BadCsv, RowNamingAMissingFile) {
+  EXPECT_THAT(OpenError("index,file,odometer_m,gravity_x,gravity_y,gravity_z\n0,a.pcd,0,0,0,1\n"
+                        "1,b.pcd,0,0,0,1\n"),
+              HasSubstr(csv() + ":3: column 'file': 'b.pcd' does not exist"));
+}
+
+TEST_F(BadCsv, FileThatVanishesOrBreaksAfterOpeningIsAnError) {
+  WriteText(dir_ / "frames.csv",
+            "index,file,odometer_m,gravity_x,gravity_y,gravity_z\n0,a.pcd,0,0,0,1\n");
+  RecordingReader reader(dir_);
+  fs::resize_file(dir_ / "a.pcd", fs::file_size(dir_ / "a.pcd") - 4);
+  Frame f;
+  EXPECT_THAT(IoErrorOf([&] { reader.Read(0, f); }), HasSubstr("a.pcd: binary point data is"));
+  fs::remove(dir_ / "a.pcd");
+  EXPECT_THAT(IoErrorOf([&] { reader.Read(0, f); }), HasSubstr("a.pcd: no such file"));
+  EXPECT_THAT(IoErrorOf([&] { reader.Read(1, f); }), HasSubstr("frame 1 requested"));
+}
+
+}  // namespace
+}  // namespace etde::io

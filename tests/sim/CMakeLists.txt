@@ -1,0 +1,5 @@
+etde_add_test(sim_geometry_test SOURCES geometry_test.cc LIBS etde_sim LABELS sim)
+etde_add_test(sim_truth_test SOURCES truth_test.cc LIBS etde_sim LABELS sim)
+etde_add_test(sim_noise_test SOURCES noise_test.cc LIBS etde_sim LABELS sim)
+etde_add_test(sim_determinism_test SOURCES determinism_test.cc LIBS etde_sim LABELS sim)
+etde_add_test(sim_scenario_test SOURCES scenario_test.cc LIBS etde_sim LABELS sim)

@@ -1,0 +1,288 @@
+// The whole per-frame RT-ETDE pipeline (pose + partition + detection + estimation, §4–§5) on
+// 640×480 frames, single thread, at N_p = 8 and N_p = 1 (targets: median ≤ 1 ms and ≤ 5 ms),
+// with per-stage times and a baseline measured in the same run (one read pass over the frame).
+// Frames: closed-form ray-cast scenes (tests/support/feature_clouds.h) — a straight pipe, two
+// elbows and two tees — seen from a rolled, tilted, off-axis camera, 5 mm range noise.
+//
+//   bench_pipeline [--benchmark_filter=...]       Google Benchmark run (--help: its flags)
+//   bench_pipeline --callgrind_frames=N [--callgrind_point_skip=K]
+//       processes N frames at N_p = K (default 8) with callgrind instrumentation on only
+//       around those frames; run it as
+//         valgrind --tool=callgrind --instr-atstart=no bench_pipeline --callgrind_frames=50
+//       and divide the reported "Collected" Ir by N for instructions per frame.
+#include <benchmark/benchmark.h>
+#include <valgrind/callgrind.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "etde/elbow_estimator.h"
+#include "etde/partition.h"
+#include "etde/pipeline.h"
+#include "etde/pose_estimator.h"
+#include "etde/tee_estimator.h"
+#include "support/feature_clouds.h"
+
+namespace etde {
+namespace {
+
+const std::vector<Frame>& Frames() {
+  static const std::vector<Frame> frames = [] {
+    const Params params;
+    PipePose pose = test::AxisPose(0.2421);
+    pose.roll = DegToRad(30.0);
+    pose.pitch = DegToRad(1.0);
+    pose.yaw = DegToRad(-1.0);
+    pose.dy = 0.01;
+    pose.dz = -0.01;
+    std::vector<test::TubeScene> scenes;
+    test::ElbowGeometry straight;
+    straight.start_x = 40.0;
+    scenes.push_back(test::MakeElbowScene(straight));
+    test::ElbowGeometry elbow;
+    elbow.start_x = 1.25;
+    elbow.theta = DegToRad(30.0);
+    scenes.push_back(test::MakeElbowScene(elbow));
+    elbow.start_x = 1.4;
+    elbow.bend_angle = DegToRad(45.0);
+    elbow.theta = DegToRad(-100.0);
+    scenes.push_back(test::MakeElbowScene(elbow));
+    test::TeeGeometry tee;
+    tee.start_x = 1.35;
+    scenes.push_back(test::MakeTeeScene(tee));
+    tee.theta = DegToRad(135.0);
+    tee.branch_radius = 0.15;
+    scenes.push_back(test::MakeTeeScene(tee));
+    std::vector<Frame> out(scenes.size());
+    for (std::size_t k = 0; k < scenes.size(); ++k) {
+      test::RenderScene(scenes[k], params.camera, pose, out[k], 0.005, 100 + k);
+      out[k].meta.index = k;
+      out[k].meta.gravity = pose.Rotation().transpose() * Eigen::Vector3d::UnitZ();
+    }
+    return out;
+  }();
+  return frames;
+}
+
+Params WithSkip(int point_skip) {
+  Params p;
+  p.point_skip = point_skip;
+  return p;
+}
+
+void BM_Pipeline(benchmark::State& state) {
+  const std::vector<Frame>& frames = Frames();
+  EtdePipeline pipeline(WithSkip(static_cast<int>(state.range(0))));
+  for (const Frame& f : frames) pipeline.Process(f);  // warm start, steady state
+  std::size_t k = 0, elbows = 0, tees = 0;
+  for (auto _ : state) {
+    const FrameReport& r = pipeline.Process(frames[k++ % frames.size()]);
+    elbows += r.pipe_type == PipeType::kElbow;
+    tees += r.pipe_type == PipeType::kTee;
+    benchmark::DoNotOptimize(&r);
+  }
+  state.counters["elbow_frac"] = double(elbows) / double(k);
+  state.counters["tee_frac"] = double(tees) / double(k);
+}
+BENCHMARK(BM_Pipeline)
+    ->ArgName("Np")
+    ->Arg(8)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(7)
+    ->ReportAggregatesOnly(true);
+
+// The stages alone, on the same frames.
+void BM_StagePose(benchmark::State& state) {
+  const std::vector<Frame>& frames = Frames();
+  PipePoseEstimator pose(WithSkip(static_cast<int>(state.range(0))));
+  for (const Frame& f : frames) pose.Estimate(f);
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(&pose.Estimate(frames[k++ % frames.size()]));
+}
+BENCHMARK(BM_StagePose)
+    ->ArgName("Np")
+    ->Arg(8)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(7)
+    ->ReportAggregatesOnly(true);
+
+struct Prepared {
+  std::vector<PoseResult> poses;
+  std::vector<ElbowWorkItem> elbow;
+  std::vector<TeeWorkItem> tee;
+};
+
+Prepared Prepare(const Params& params) {
+  const std::vector<Frame>& frames = Frames();
+  PipePoseEstimator pose(params);
+  EtdePartitioner partitioner(params);
+  Prepared p;
+  p.elbow.resize(frames.size());
+  p.tee.resize(frames.size());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    p.poses.push_back(pose.Estimate(frames[k]));
+    partitioner.ReserveWorkItems(p.elbow[k], p.tee[k]);
+    partitioner.Partition(frames[k], p.poses[k], p.elbow[k], p.tee[k]);
+  }
+  return p;
+}
+
+void BM_StagePartition(benchmark::State& state) {
+  const Params params = WithSkip(static_cast<int>(state.range(0)));
+  const std::vector<Frame>& frames = Frames();
+  const Prepared prepared = Prepare(params);
+  EtdePartitioner partitioner(params);
+  ElbowWorkItem elbow;
+  TeeWorkItem tee;
+  partitioner.ReserveWorkItems(elbow, tee);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const std::size_t i = k++ % frames.size();
+    partitioner.Partition(frames[i], prepared.poses[i], elbow, tee);
+    benchmark::DoNotOptimize(elbow.points.data());
+  }
+}
+BENCHMARK(BM_StagePartition)
+    ->ArgName("Np")
+    ->Arg(8)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(7)
+    ->ReportAggregatesOnly(true);
+
+void BM_StageElbow(benchmark::State& state) {
+  const Params params = WithSkip(static_cast<int>(state.range(0)));
+  const Prepared prepared = Prepare(params);
+  ElbowEstimator ede(params);
+  std::size_t k = 0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(&ede.Process(prepared.elbow[k++ % prepared.elbow.size()]));
+}
+BENCHMARK(BM_StageElbow)
+    ->ArgName("Np")
+    ->Arg(8)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(7)
+    ->ReportAggregatesOnly(true);
+
+void BM_StageTee(benchmark::State& state) {
+  const Params params = WithSkip(static_cast<int>(state.range(0)));
+  const Prepared prepared = Prepare(params);
+  TeeEstimator tde(params);
+  std::size_t k = 0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(&tde.Process(prepared.tee[k++ % prepared.tee.size()]));
+}
+BENCHMARK(BM_StageTee)
+    ->ArgName("Np")
+    ->Arg(8)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(7)
+    ->ReportAggregatesOnly(true);
+
+// Baseline: one read pass over every point of the frame (4.9 MB), the memory floor of any
+// per-frame work at N_p = 1.
+void BM_FrameReadBaseline(benchmark::State& state) {
+  const std::vector<Frame>& frames = Frames();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Frame& f = frames[k++ % frames.size()];
+    float sum = 0.0f;
+    for (const PointXYZI& p : f.points) sum += p.intensity;
+    benchmark::DoNotOptimize(sum);
+  }
+}
+BENCHMARK(BM_FrameReadBaseline)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(7)
+    ->ReportAggregatesOnly(true);
+
+class MedianReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& run : runs)
+      if (run.aggregate_name == "median")
+        medians[run.run_name.function_name + "/" + run.run_name.args] =
+            run.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(run.time_unit);
+    ConsoleReporter::ReportRuns(runs);
+  }
+  std::map<std::string, double> medians;  // seconds
+};
+
+int RunForCallgrind(int frames_to_run, int point_skip) {
+  const std::vector<Frame>& frames = Frames();
+  EtdePipeline pipeline(WithSkip(point_skip));
+  for (const Frame& f : frames) pipeline.Process(f);
+  std::size_t elbows = 0;
+  CALLGRIND_ZERO_STATS;
+  CALLGRIND_START_INSTRUMENTATION;
+  for (int k = 0; k < frames_to_run; ++k)
+    elbows += pipeline.Process(frames[static_cast<std::size_t>(k) % frames.size()]).pipe_type ==
+              PipeType::kElbow;
+  CALLGRIND_STOP_INSTRUMENTATION;
+  std::printf("processed %d frames at N_p = %d (%zu elbow reports); divide callgrind's Ir by %d\n",
+              frames_to_run, point_skip, elbows, frames_to_run);
+  return 0;
+}
+
+}  // namespace
+}  // namespace etde
+
+int main(int argc, char** argv) {
+  int callgrind_frames = 0, callgrind_skip = 8;
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--callgrind_frames=", 19) == 0) {
+      callgrind_frames = std::atoi(argv[i] + 19);
+      if (callgrind_frames <= 0) {
+        std::fprintf(stderr, "bench_pipeline: --callgrind_frames needs a positive count\n");
+        return 2;
+      }
+    } else if (std::strncmp(argv[i], "--callgrind_point_skip=", 23) == 0) {
+      callgrind_skip = std::atoi(argv[i] + 23);
+      if (callgrind_skip <= 0) {
+        std::fprintf(stderr, "bench_pipeline: --callgrind_point_skip needs N_p >= 1\n");
+        return 2;
+      }
+    } else {
+      if (std::strcmp(argv[i], "--help") == 0)
+        std::printf(
+            "bench_pipeline: per-frame RT-ETDE pipeline benchmark.\n"
+            "  --callgrind_frames=N [--callgrind_point_skip=K]  run N frames for callgrind\n"
+            "    (valgrind --tool=callgrind --instr-atstart=no bench_pipeline ...)\n"
+            "Google Benchmark flags follow.\n");
+      rest.push_back(argv[i]);
+    }
+  }
+  if (callgrind_frames > 0) return etde::RunForCallgrind(callgrind_frames, callgrind_skip);
+  int rest_argc = static_cast<int>(rest.size());
+  benchmark::Initialize(&rest_argc, rest.data());
+  if (benchmark::ReportUnrecognizedArguments(rest_argc, rest.data())) return 2;
+  etde::MedianReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  const auto find = [&](const std::string& name) {
+    const auto it = reporter.medians.find(name);
+    return it == reporter.medians.end() ? -1.0 : it->second;
+  };
+  const double baseline = find("BM_FrameReadBaseline/");
+  for (const char* np : {"8", "1"}) {
+    const double t = find(std::string("BM_Pipeline/Np:") + np);
+    if (t > 0.0)
+      std::printf(
+          "pipeline N_p = %s: median %.3f ms (target %s ms)%s\n", np, t * 1e3,
+          std::strcmp(np, "8") == 0 ? "1" : "5",
+          baseline > 0.0
+              ? (", " + std::to_string(t / baseline) + "x one read pass of the frame").c_str()
+              : "");
+  }
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,68 @@
+// What etde-eval keeps of each simulated frame: the ground truth that matters for scoring and
+// the pipeline's report, reduced to plain values. Metrics, tables and plots work on these
+// records only, so they can be tested on hand-made sequences without the simulator.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "etde/estimates.h"
+
+namespace etde::eval {
+
+enum class FeatureKind : std::uint8_t { kElbow = 0, kTee = 1 };
+const char* ToString(FeatureKind kind);  // "elbow" | "tee"
+PipeType PipeTypeOf(FeatureKind kind);
+
+// Ground truth of one feature as seen from one frame (conventions.md definitions).
+struct TruthFeature {
+  FeatureKind kind = FeatureKind::kElbow;
+  int id = 0;             // identifies the feature within its run (the scenario segment index)
+  double distance_m = 0;  // Δx_E to S_E or Δx_T to O_T, along X_S
+  double theta = 0;       // θ_E or θ_T, radians
+  double radius_m = 0;    // R_E or r_B
+  double length_m = 0;    // l_E or l_T
+};
+
+// The estimate of the class the report gives (elbow estimate for an elbow frame, tee estimate
+// for a tee frame; all unknown for a straight frame).
+struct EstimateRecord {
+  std::optional<double> theta;  // radians
+  std::optional<double> radius;
+  std::optional<double> distance;
+  std::optional<double> length;
+};
+
+// Wall-clock time of each stage of one frame, milliseconds. A stage that did not run (the
+// partition and EDE/TDE after a failed pose fit) has a negative time.
+struct StageTimes {
+  double pose_ms = -1;
+  double partition_ms = -1;
+  double ede_ms = -1;
+  double tde_ms = -1;
+  double total_ms = -1;  // EtdePipeline::Process as a whole
+};
+
+struct FrameRecord {
+  std::uint64_t frame = 0;
+  double station_m = 0;              // true position along the centreline
+  double odometer_m = 0;             // what the odometer said (the x axis of the paper's Fig. 20)
+  bool in_straight = true;           // false while the camera is inside an elbow or tee
+  std::optional<TruthFeature> next;  // the nearest feature ahead (distance_m > 0), if any
+  PipeType pipe_type = PipeType::kStraight;
+  bool pose_ok = false;
+  EstimateRecord estimate;
+  StageTimes times;
+};
+
+// One simulated run: one case of a suite with one seed.
+struct RunRecord {
+  std::string case_name;
+  std::string group;  // the suite file the case came from (plots are drawn per group)
+  std::uint64_t seed = 0;
+  std::vector<FrameRecord> frames;
+};
+
+}  // namespace etde::eval

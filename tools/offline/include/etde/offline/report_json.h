@@ -1,0 +1,43 @@
+// A FrameReport as one line of the offline results (conventions.md "Offline results"), shared by
+// etde-offline, etde-eval and the DDS monitor/tests so every tool writes the same JSON.
+//
+// What is written, exactly:
+//   {"frame", "odometer_m", "pipe_type", "pose", "elbow", "tee"} in this order.
+//   - "pose" is an object of seven numbers when the pose fit succeeded (PoseResult::ok()), and an
+//     object whose seven fields are all null when it failed (the reason goes to stderr, see
+//     DescribeDiagnostics). Diameters and offsets in metres, angles in degrees.
+//   - "elbow" is an object exactly when pipe_type is "elbow", "tee" exactly when pipe_type is
+//     "tee"; otherwise null. So at most one of them is an object, and a reader can test either
+//     pipe_type or the object. Inside the object, a parameter the frame could not support is null.
+//   - theta_deg is wrapped into (-180, 180] (conventions.md "Direction angles").
+//   - Numbers are written with the shortest text that reads back to the same double (at most 17
+//     significant digits), so comparisons at 1e-6 are limited only by the computation.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "etde/estimates.h"
+
+namespace etde::offline {
+
+using Json = nlohmann::ordered_json;
+
+// The JSON object of one frame (key order as in conventions.md).
+Json ReportToJson(const FrameReport& report);
+
+// ReportToJson(report) as one line of text, without the trailing newline.
+std::string ReportToJsonLine(const FrameReport& report);
+
+// What a reader of stdout cannot see but a person debugging wants (for stderr): the pose
+// failure reason, a degraded report, a detected feature the class did not take (e.g. the tee
+// path also fired on an elbow frame). Empty when there is nothing to say.
+std::string DescribeDiagnostics(const FrameReport& report);
+
+// Compares two offline-result objects key by key: the same keys, the same null-ness, equal
+// strings and integers, and numbers within `tolerance` (absolute). Returns an empty string when
+// they match, else the first difference as "key.path: A vs B". Used by tests and the DDS
+// integration test to check that two producers wrote the same results.
+std::string CompareReportJson(const nlohmann::json& a, const nlohmann::json& b, double tolerance);
+
+}  // namespace etde::offline

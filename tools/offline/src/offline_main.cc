@@ -1,0 +1,112 @@
+// etde-offline: runs the whole RT-ETDE pipeline (Fig. 4) over a recording and prints the
+// offline results, one JSON object per frame in frame order (conventions.md "Offline results").
+// stdout carries nothing but those lines; diagnostics and progress go to stderr.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "etde/estimates.h"
+#include "etde/frame.h"
+#include "etde/io/config.h"
+#include "etde/io/errors.h"
+#include "etde/io/recording.h"
+#include "etde/offline/report_json.h"
+#include "etde/pipeline.h"
+
+namespace {
+
+constexpr const char* kProgram = "etde-offline";
+
+// A one-line progress indicator on stderr, redrawn at most every 200 ms.
+class Progress {
+ public:
+  Progress(bool enabled, std::size_t total) : enabled_(enabled), total_(total) {}
+  void Update(std::size_t done) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (done != total_ && now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    std::fprintf(stderr, "\r%s: frame %zu/%zu (%3.0f%%)", kProgram, done, total_,
+                 total_ ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 100.0);
+    if (done == total_) std::fputc('\n', stderr);
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_;
+  std::size_t total_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+int Run(int argc, char** argv) {
+  CLI::App app{
+      "Runs the RT-ETDE pipeline over a recording and prints one JSON object per frame on "
+      "stdout (JSON Lines, conventions.md \"Offline results\"). Unknown parameters are null; "
+      "'elbow' is an object exactly when pipe_type is \"elbow\", 'tee' exactly when it is "
+      "\"tee\"; when the pose fit fails every pose field is null and the reason goes to stderr.",
+      kProgram};
+  std::string recording;
+  std::string frame_name = "camera";
+  bool progress_flag = false;
+  bool quiet = false;
+  app.add_option("RECORDING", recording, "Recording directory (frames.csv + cloud files)")
+      ->required();
+  auto config = etde::io::AddConfigOptions(app);
+  app.add_option("--frame", frame_name,
+                 "Frame the recording's points and gravity are stored in: camera (X forward, "
+                 "Y right, Z down) or optical (x right, y down, z forward)")
+      ->default_str("camera");
+  app.add_flag("--progress", progress_flag,
+               "Show progress on stderr even when stderr is not a terminal");
+  app.add_flag("--quiet", quiet, "Do not print per-frame diagnostics on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? etde::io::kExitOk : etde::io::kExitUsageError;
+  }
+
+  const etde::io::PointFrame point_frame = etde::io::ParsePointFrame(frame_name);
+  const etde::Params params = config->Load();
+  etde::io::RecordingReader reader(recording, point_frame);
+
+  etde::EtdePipeline pipeline(params);
+  etde::Frame frame;
+  Progress progress(progress_flag || isatty(STDERR_FILENO), reader.size());
+  std::size_t pose_failures = 0;
+  for (std::size_t i = 0; i < reader.size(); ++i) {
+    reader.Read(i, frame);
+    const etde::FrameReport& report = pipeline.Process(frame);
+    std::cout << etde::offline::ReportToJsonLine(report) << '\n';
+    if (!report.pose.ok()) ++pose_failures;
+    if (!quiet) {
+      const std::string diagnostics = etde::offline::DescribeDiagnostics(report);
+      if (!diagnostics.empty()) {
+        std::cerr << (progress_flag || isatty(STDERR_FILENO) ? "\r" : "") << kProgram << ": frame "
+                  << report.frame_index << ": " << diagnostics << '\n';
+      }
+    }
+    progress.Update(i + 1);
+  }
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << kProgram << ": error: writing the results to stdout failed\n";
+    return etde::io::kExitRuntimeError;
+  }
+  if (pose_failures > 0) {
+    std::cerr << kProgram << ": " << pose_failures << " of " << reader.size()
+              << " frames without a trusted pose (pose fields null)\n";
+  }
+  return etde::io::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return etde::io::RunReportingErrors(kProgram, [&] { return Run(argc, argv); });
+}

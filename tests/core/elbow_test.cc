@@ -203,9 +203,12 @@ TEST(ElbowEstimator, StraightPipeIsNotAnElbowAndUntrustedPoseReportsNothing) {
   EXPECT_FALSE(e.theta || e.radius || e.distance || e.length);
 }
 
-TEST(ElbowDirection, WeightedCircularMeanAcrossTheWrap) {
-  // Two X-bands whose centroids point at +179° and −177° (weights 0.02 and 0.06): the weighted
-  // circular mean is near −178°, the arithmetic mean of the raw angles would be ~ −88°.
+TEST(ElbowDirection, LineOfCentresIgnoresAnAxisOffsetAcrossTheWrap) {
+  // §4.3.1 with an imperfect pose: X-band centres c_i = a + s_i u(θ_E), the true shifts
+  // s_i = 1, 3, 6 cm toward the bend at θ_E = −178° (across the ±180° wrap) plus a common
+  // axis offset a = 6 mm perpendicular to the bend plane (elbow_direction.cc). The direction
+  // of the line of centres is θ_E exactly; the paper's weighted mean angle of the c_i,
+  // atan2(Σ z_i, Σ y_i), is pulled several degrees toward a.
   Params p;
   p.elbow.min_points_per_band = 1;
   ScsCloud cloud(64);
@@ -215,19 +218,41 @@ TEST(ElbowDirection, WeightedCircularMeanAcrossTheWrap) {
     cloud.Push({static_cast<float>(x), static_cast<float>(cy + 0.15 * std::cos(angle)),
                 static_cast<float>(cz + 0.15 * std::sin(angle)), 1.0f});
   };
-  const double a1 = DegToRad(179.0), a2 = DegToRad(-177.0);
-  for (int k = 0; k < 8; ++k) {
-    ring_point(1.25, 0.02 * std::cos(a1), 0.02 * std::sin(a1), k * kPi / 4.0);
-    ring_point(1.55, 0.06 * std::cos(a2), 0.06 * std::sin(a2), k * kPi / 4.0);
+  const double theta_e = DegToRad(-178.0);
+  const double ay = 0.006 * std::cos(theta_e + kPi / 2.0),
+               az = 0.006 * std::sin(theta_e + kPi / 2.0);
+  const double xs[] = {1.25, 1.45, 1.65}, shifts[] = {0.01, 0.03, 0.06};
+  double sum_y = 0.0, sum_z = 0.0;
+  for (int b = 0; b < 3; ++b) {
+    const double cy = ay + shifts[b] * std::cos(theta_e), cz = az + shifts[b] * std::sin(theta_e);
+    sum_y += cy;
+    sum_z += cz;
+    for (int k = 0; k < 8; ++k) ring_point(xs[b], cy, cz, k * kPi / 4.0);
   }
   ElbowDirectionEstimator dir(p);
   const std::optional<double> theta = dir.Estimate(cloud, EllipticWall(test::CircularSection(r)));
   ASSERT_TRUE(theta);
-  const double expected = std::atan2(0.02 * std::sin(a1) + 0.06 * std::sin(a2),
-                                     0.02 * std::cos(a1) + 0.06 * std::cos(a2));
-  EXPECT_NEAR(*theta, expected, 1e-6);
-  EXPECT_LT(std::abs(RadToDeg(AngleDiff(*theta, DegToRad(-178.0)))), 0.5);
-  EXPECT_EQ(dir.bands_used(), 2);
+  EXPECT_EQ(dir.bands_used(), 3);
+  EXPECT_LT(std::abs(RadToDeg(AngleDiff(*theta, theta_e))), 0.05);
+  // The paper's mean of the same centres (independent closed form) is off by > 5°.
+  EXPECT_GT(std::abs(RadToDeg(AngleDiff(std::atan2(sum_z, sum_y), theta_e))), 5.0);
+}
+
+TEST(ElbowDirection, SingleBandFallsBackToItsCentreAngle) {
+  // One X-band: no line to fit; θ_E is the angle of its centre (the paper's mean of one band).
+  Params p;
+  p.elbow.min_points_per_band = 1;
+  ScsCloud cloud(16);
+  const double a = DegToRad(179.0);
+  for (int k = 0; k < 8; ++k)
+    cloud.Push({1.35f, static_cast<float>(0.04 * std::cos(a) + 0.15 * std::cos(k * kPi / 4.0)),
+                static_cast<float>(0.04 * std::sin(a) + 0.15 * std::sin(k * kPi / 4.0)), 1.0f});
+  ElbowDirectionEstimator dir(p);
+  const std::optional<double> theta =
+      dir.Estimate(cloud, EllipticWall(test::CircularSection(0.25)));
+  ASSERT_TRUE(theta);
+  EXPECT_EQ(dir.bands_used(), 1);
+  EXPECT_LT(std::abs(RadToDeg(AngleDiff(*theta, a))), 0.05);
 }
 
 }  // namespace

@@ -20,4 +20,16 @@ if(ETDE_BUILD_TESTS)
   add_executable(bench_pipeline bench_pipeline.cc)
   target_link_libraries(bench_pipeline PRIVATE etde_core etde_test_feature_clouds
                         benchmark::benchmark etde_warnings)
+
+  # bench_sim_render: one 640×480 frame of the simulator (issue: ≤ 50 ms median on one core).
+  add_executable(bench_sim_render bench_sim_render.cc)
+  target_link_libraries(bench_sim_render PRIVATE etde_sim benchmark::benchmark etde_warnings)
+  target_compile_definitions(bench_sim_render PRIVATE ETDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# etde-dds-bench: DDS latency/loss/CPU of the component pipeline and the frame hop vs ddsperf.
+add_executable(etde-dds-bench dds_bench.cc)
+target_link_libraries(etde-dds-bench PRIVATE etde_dds CLI11::CLI11 etde_warnings)
+target_compile_definitions(etde-dds-bench PRIVATE
+  ETDE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" ETDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(etde-dds-bench etde-camera etde-pose etde-elbow etde-tee)

@@ -1,4 +1,4 @@
-# etde_sim: the ToF pipeline simulator (library, etde-sim tool, render benchmark).
+# etde_sim: the ToF pipeline simulator (library and the etde-sim tool).
 add_library(etde_sim
   src/scenario.cc
   src/pipeline_geometry.cc
@@ -12,10 +12,3 @@ target_link_libraries(etde_sim PUBLIC etde_core etde_io PRIVATE nlohmann_json::n
 find_package(PNG REQUIRED)
 add_executable(etde-sim src/etde_sim_main.cc src/preview.cc)
 target_link_libraries(etde-sim PRIVATE etde_sim etde_io CLI11::CLI11 PNG::PNG etde_warnings)
-
-if(ETDE_BUILD_TESTS)
-  add_executable(bench_sim_render bench_render.cc)
-  target_link_libraries(bench_sim_render PRIVATE etde_sim benchmark::benchmark etde_warnings)
-  target_compile_definitions(bench_sim_render PRIVATE
-    ETDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()

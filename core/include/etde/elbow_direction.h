@@ -18,6 +18,11 @@
 //   θ_E = atan2(Σ w_i sin a_i, Σ w_i cos a_i) = atan2(Σ z_i, Σ y_i),   a_i = atan2(z_i, y_i),
 // which equals the paper's weighted mean to first order in the spread of the a_i and is exact
 // when they agree. (The paper writes arctan(y/z); our convention is θ = atan2(z, y).)
+//
+// Refinement (elbow_direction.cc): the centres are measured in the pose fit's SCS, whose axis
+// error adds one common offset to all of them; θ_E is therefore taken as the direction of the
+// line of centres (their principal axis, oriented by the paper's mean), which that offset does
+// not change. One centre alone has no line: the paper's mean stands.
 #pragma once
 
 #include <optional>
@@ -40,7 +45,9 @@ class ElbowDirectionEstimator {
   struct Band {
     double sum_y = 0.0, sum_z = 0.0;
     int count = 0;
-    int inner = 0;  // inner outliers in the band
+    int inner = 0;              // inner outliers in the band
+    double cy = 0.0, cz = 0.0;  // the band's centre (feature), valid when has_centre
+    bool has_centre = false;
     // Normal equations of the Kåsa fit x² + y² + D y + E z + F = 0 about the band's first point.
     double y0 = 0.0, z0 = 0.0;
     double syy = 0.0, syz = 0.0, szz = 0.0, sq = 0.0, sqy = 0.0, sqz = 0.0;

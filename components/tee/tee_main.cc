@@ -60,7 +60,7 @@ int RunTee(const etde::dds::CommonOptions& options) {
       out.frame_index = in.header.frame_index;
       out.publish_ns = in.header.publish_ns;
       out.processing_s = seconds;
-      Check(dds_write(estimate_writer, &out), "publishing an tee estimate");
+      Check(dds_write(estimate_writer, &out), "publishing a tee estimate");
       health.RecordProcessing(seconds);
     }
     health.Poll();

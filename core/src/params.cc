@@ -89,7 +89,9 @@ void VisitSection(std::string_view name, Section& section, ParamVisitor& v) {
 
 }  // namespace
 
-void VisitCameraParams(CameraParams& camera, ParamVisitor& v) { Visit(camera, v); }
+void VisitCameraParams(CameraParams& camera, ParamVisitor& v) {
+  Visit(camera, v);
+}
 
 void VisitParams(Params& params, ParamVisitor& v) {
   VisitSection("camera", params.camera, v);

@@ -28,21 +28,30 @@ double PipePose::WallRadius(double theta) const {
 
 std::string_view ToString(PoseStatus status) {
   switch (status) {
-    case PoseStatus::kOk: return "ok";
-    case PoseStatus::kTooFewPoints: return "too_few_points";
-    case PoseStatus::kNoConvergence: return "no_convergence";
-    case PoseStatus::kImplausibleDiameter: return "implausible_diameter";
-    case PoseStatus::kTooManyOutliers: return "too_many_outliers";
-    case PoseStatus::kNoGravity: return "no_gravity";
+    case PoseStatus::kOk:
+      return "ok";
+    case PoseStatus::kTooFewPoints:
+      return "too_few_points";
+    case PoseStatus::kNoConvergence:
+      return "no_convergence";
+    case PoseStatus::kImplausibleDiameter:
+      return "implausible_diameter";
+    case PoseStatus::kTooManyOutliers:
+      return "too_many_outliers";
+    case PoseStatus::kNoGravity:
+      return "no_gravity";
   }
   return "unknown";
 }
 
 std::string_view ToString(PipeType type) {
   switch (type) {
-    case PipeType::kStraight: return "straight";
-    case PipeType::kElbow: return "elbow";
-    case PipeType::kTee: return "tee";
+    case PipeType::kStraight:
+      return "straight";
+    case PipeType::kElbow:
+      return "elbow";
+    case PipeType::kTee:
+      return "tee";
   }
   return "unknown";
 }

@@ -1,9 +1,9 @@
+#include "etde/params.h"
+
 #include <gtest/gtest.h>
 
 #include <set>
 #include <string>
-
-#include "etde/params.h"
 
 namespace etde {
 namespace {

@@ -20,10 +20,10 @@ struct PointXYZI {
 static_assert(sizeof(PointXYZI) == 16, "PointXYZI is packed as four float32");
 
 struct FrameMeta {
-  std::uint64_t index = 0;       // frame number in the recording or stream
-  std::int64_t stamp_ns = 0;     // capture time; 0 when unknown
-  bool has_stamp = false;        // false when the source gave no stamp
-  double odometer_m = 0.0;       // travelled distance along the pipeline
+  std::uint64_t index = 0;                 // frame number in the recording or stream
+  std::int64_t stamp_ns = 0;               // capture time; 0 when unknown
+  bool has_stamp = false;                  // false when the source gave no stamp
+  double odometer_m = 0.0;                 // travelled distance along the pipeline
   Eigen::Vector3d gravity{0.0, 0.0, 1.0};  // unit vector toward gravity, camera frame
 };
 
@@ -43,9 +43,17 @@ struct Frame {
 };
 
 // Optical frame (x right, y down, z forward) to camera frame: X_C = z_O, Y_C = x_O, Z_C = y_O.
-inline PointXYZI OpticalToCamera(const PointXYZI& p) { return {p.z, p.x, p.y, p.intensity}; }
-inline PointXYZI CameraToOptical(const PointXYZI& p) { return {p.y, p.z, p.x, p.intensity}; }
-inline Eigen::Vector3d OpticalToCamera(const Eigen::Vector3d& v) { return {v.z(), v.x(), v.y()}; }
-inline Eigen::Vector3d CameraToOptical(const Eigen::Vector3d& v) { return {v.y(), v.z(), v.x()}; }
+inline PointXYZI OpticalToCamera(const PointXYZI& p) {
+  return {p.z, p.x, p.y, p.intensity};
+}
+inline PointXYZI CameraToOptical(const PointXYZI& p) {
+  return {p.y, p.z, p.x, p.intensity};
+}
+inline Eigen::Vector3d OpticalToCamera(const Eigen::Vector3d& v) {
+  return {v.z(), v.x(), v.y()};
+}
+inline Eigen::Vector3d CameraToOptical(const Eigen::Vector3d& v) {
+  return {v.y(), v.z(), v.x()};
+}
 
 }  // namespace etde

@@ -10,8 +10,12 @@
 
 namespace etde {
 
-constexpr double DegToRad(double deg) { return deg * std::numbers::pi / 180.0; }
-constexpr double RadToDeg(double rad) { return rad * 180.0 / std::numbers::pi; }
+constexpr double DegToRad(double deg) {
+  return deg * std::numbers::pi / 180.0;
+}
+constexpr double RadToDeg(double rad) {
+  return rad * 180.0 / std::numbers::pi;
+}
 
 // The ToF camera (LUCID Helios2 defaults, reference.md).
 struct CameraParams {
@@ -37,13 +41,13 @@ constexpr std::string_view kPoseResidualNames[] = {"along_ray", "canonical"};
 
 // §4.1 and the SPPE/RU-EPD fit (reference.md).
 struct PoseParams {
-  int num_points = 64;            // M, Table 4: points sampled in two bands (M/2 each)
-  double band_thickness_m = 0.05; // δ_B, Table 4
+  int num_points = 64;             // M, Table 4: points sampled in two bands (M/2 each)
+  double band_thickness_m = 0.05;  // δ_B, Table 4
   PoseResidual residual = PoseResidual::kAlongRay;
   int max_iterations = 30;
-  double min_diameter_m = 0.05;   // a fit outside [min, max] is implausible
+  double min_diameter_m = 0.05;  // a fit outside [min, max] is implausible
   double max_diameter_m = 2.0;
-  double max_ovality = 0.1;       // (D_max - D_min) / D_max above this is implausible
+  double max_ovality = 0.1;           // (D_max - D_min) / D_max above this is implausible
   double outlier_threshold_m = 0.03;  // points farther than this from the model are rejected
   // Fewer inliers than this and the fit is not trusted. M/2: a model explaining fewer than half
   // of the cells has likely fitted wrong points (measured: wrong fits ≤ 30 of 64, good ≥ 45).
@@ -64,13 +68,13 @@ struct PoseParams {
 // 2 m); 20 mm keeps a straight pipe with σ_range up to ~2 cm and ovality (modelled by the
 // fitted ellipse) free of outliers.
 struct DetectionParams {
-  double annulus_width_m = 0.02;  // δ_r, Table 4
-  double wall_margin_m = 0.02;    // band around the wall that counts as on-pipe (depth noise)
-  int num_inner_annuli = 5;       // annuli inside the wall, r - margin - k δ_r
-  int num_outer_annuli = 5;       // annuli outside the wall, r + margin + k δ_r
+  double annulus_width_m = 0.02;    // δ_r, Table 4
+  double wall_margin_m = 0.02;      // band around the wall that counts as on-pipe (depth noise)
+  int num_inner_annuli = 5;         // annuli inside the wall, r - margin - k δ_r
+  int num_outer_annuli = 5;         // annuli outside the wall, r + margin + k δ_r
   int min_points_per_annulus = 64;  // at N_p = 1: an annulus is occupied at ≥ this count / N_p
-  int min_inner_annuli = 2;       // elbow when at least this many inner annuli are occupied
-  int min_outer_annuli = 2;       // tee when at least this many outer annuli are occupied
+  int min_inner_annuli = 2;         // elbow when at least this many inner annuli are occupied
+  int min_outer_annuli = 2;         // tee when at least this many outer annuli are occupied
 };
 
 // §4.3: elbow estimation.
@@ -84,16 +88,16 @@ enum class DirectionFeature { kCircleCentre = 0, kCentroid = 1 };
 constexpr std::string_view kDirectionFeatureNames[] = {"circle_centre", "centroid"};
 
 struct ElbowParams {
-  double pipe_radius_m = 0.2421;       // r_E, Table 4 (nominal; the pose fit measures it)
+  double pipe_radius_m = 0.2421;  // r_E, Table 4 (nominal; the pose fit measures it)
   PipeRadiusSource pipe_radius_source = PipeRadiusSource::kMeasured;
   DirectionFeature direction_feature = DirectionFeature::kCircleCentre;
-  double xband_width_m = 0.10;         // δ_xE, Table 4
-  double plane_distance_m = 0.05;      // δ_dE, Table 4
-  double yband_width_m = 0.02;         // Y-band width for the tangent (§4.3.2)
-  double tangent_window_m = 0.06;      // Y-band centroids up to this far past the axis (u > 0)
-  int min_tangent_bands = 4;           // centroids needed for the tangent's circle fit
-  double deviation_threshold_m = 0.03; // ΔR_E, §4.3.4
-  int min_points_per_band = 5;         // points for a centroid (after skipping)
+  double xband_width_m = 0.10;          // δ_xE, Table 4
+  double plane_distance_m = 0.05;       // δ_dE, Table 4
+  double yband_width_m = 0.02;          // Y-band width for the tangent (§4.3.2)
+  double tangent_window_m = 0.06;       // Y-band centroids up to this far past the axis (u > 0)
+  int min_tangent_bands = 4;            // centroids needed for the tangent's circle fit
+  double deviation_threshold_m = 0.03;  // ΔR_E, §4.3.4
+  int min_points_per_band = 5;          // points for a centroid (after skipping)
 };
 
 // §4.4: tee estimation. θ_T (§4.4.1, see tee_estimator.cc): the intensity-weighted mean

@@ -12,7 +12,7 @@ namespace etde {
 struct PipePose {
   double d_max = 0.0;  // inner diameters, metres
   double d_min = 0.0;
-  double roll = 0.0;   // radians; p_S = Rz(yaw)·Ry(pitch)·Rx(roll)·p_C + (0, dy, dz)
+  double roll = 0.0;  // radians; p_S = Rz(yaw)·Ry(pitch)·Rx(roll)·p_C + (0, dy, dz)
   double pitch = 0.0;
   double yaw = 0.0;
   double dy = 0.0;  // lens centre off the pipe axis, metres (SCS)
@@ -34,19 +34,19 @@ struct PipePose {
 
 enum class PoseStatus : std::uint8_t {
   kOk = 0,
-  kTooFewPoints,        // the bands held fewer valid points than the fit needs
-  kNoConvergence,       // Levenberg–Marquardt did not converge
-  kImplausibleDiameter, // diameter or ovality outside the configured range
-  kTooManyOutliers,     // fewer inliers than pose.min_inliers after rejection
-  kNoGravity,           // gravity vector missing or parallel to the pipe axis: roll unknown
+  kTooFewPoints,         // the bands held fewer valid points than the fit needs
+  kNoConvergence,        // Levenberg–Marquardt did not converge
+  kImplausibleDiameter,  // diameter or ovality outside the configured range
+  kTooManyOutliers,      // fewer inliers than pose.min_inliers after rejection
+  kNoGravity,            // gravity vector missing or parallel to the pipe axis: roll unknown
 };
 std::string_view ToString(PoseStatus status);
 
 struct PoseResult {
   PoseStatus status = PoseStatus::kTooFewPoints;
   PipePose pose;
-  int num_sampled = 0;   // points the sampling selected
-  int num_inliers = 0;   // points kept after outlier rejection
+  int num_sampled = 0;  // points the sampling selected
+  int num_inliers = 0;  // points kept after outlier rejection
   int iterations = 0;
   double rms_residual_m = 0.0;
 

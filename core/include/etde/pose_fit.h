@@ -63,11 +63,11 @@ bool InitialCylinder(const SampleSet& samples, const Eigen::Vector3d& down_camer
 double PointResidual(const EllipticCylinder& cylinder, PoseResidual kind, const Eigen::Vector3d& p);
 
 // Expected range noise of camera point `p` on the wall of `cylinder`, up to a constant factor:
-// (t / 1 m)² / cos(incidence) at the model's wall point (range t) on p's ray, because the ToF amplitude falls as cos(incidence)/ρ² and the
-// random range noise grows as 1/amplitude (reference.md). cos is floored at 0.05 (grazing).
-// Weighting each along-ray residual by its inverse makes the least squares the maximum-
-// likelihood fit under that noise (the near band's precise points are no longer swamped by
-// the far band's grazing ones).
+// (t / 1 m)² / cos(incidence) at the model's wall point (range t) on p's ray, because the ToF
+// amplitude falls as cos(incidence)/ρ² and the random range noise grows as 1/amplitude
+// (reference.md). cos is floored at 0.05 (grazing). Weighting each along-ray residual by its
+// inverse makes the least squares the maximum-likelihood fit under that noise (the near band's
+// precise points are no longer swamped by the far band's grazing ones).
 double RangeNoiseScale(const EllipticCylinder& cylinder, const Eigen::Vector3d& p);
 
 struct CylinderFitSummary {

@@ -14,7 +14,7 @@ namespace etde {
 struct PipeSection {
   double d_max = 0.0;
   double d_min = 0.0;
-  double ovality_angle = 0.0;  // direction of D_max, atan2(z, y)
+  double ovality_angle = 0.0;             // direction of D_max, atan2(z, y)
   double WallRadius(double theta) const;  // elliptic wall radius at direction theta
 };
 

@@ -93,7 +93,14 @@ TEST(DdsFaults, KilledElbowDegradesThenRecovers) {
       break;
     }
   }
-  // EDE is "up" when its participant announces itself (its first health sample).
+  // EDE is "up" when its participant announces itself (its first health sample). That sample
+  // can be taken after the first complete report, so pump until it is here too.
+  const auto elbow_health_after_restart = [&] {
+    for (const auto& h : observer.health)
+      if (h.received_mono_ns > t_restart && std::string(h.health.component) == "elbow") return true;
+    return false;
+  };
+  observer.PumpUntil(elbow_health_after_restart, 3.0);
   std::int64_t t_up = 0;
   for (const auto& h : observer.health) {
     if (h.received_mono_ns > t_restart && std::string(h.health.component) == "elbow") {
@@ -126,6 +133,10 @@ TEST(DdsFaults, MalformedSamplesAreRejectedAndCounted) {
   const dds_entity_t work = observer.participant().CreateWriter(Topic::kElbowWork);
   ASSERT_TRUE(WaitForReaders(frames, 1, 10.0));
   ASSERT_TRUE(WaitForReaders(work, 1, 10.0));
+  ASSERT_TRUE(observer.WaitForReportWriters(1, 10.0)) << "pose's reports never matched";
+  // The writer side sees a match before the reader side has discovered the writer; a volatile
+  // sample written in between is not delivered. Let both sides settle (as the equality test).
+  observer.Pump(1.0);
 
   Frame good;
   good.width = 16;
@@ -185,7 +196,12 @@ TEST(DdsFaults, MalformedSamplesAreRejectedAndCounted) {
   EXPECT_EQ(observer.LatestHealth("pose")->rejected, kBadFrames);
   EXPECT_EQ(observer.LatestHealth("elbow")->rejected, kBadItems);
   // The two valid frames were processed and reported (degraded: no TDE in this test).
-  ASSERT_TRUE(observer.PumpUntil([&] { return observer.reports.size() >= 2; }, 5.0));
+  ASSERT_TRUE(observer.PumpUntil([&] { return observer.reports.size() >= 2; }, 5.0))
+      << observer.reports.size() << " report(s) arrived"
+      << (observer.reports.empty()
+              ? std::string()
+              : ", first for frame " + std::to_string(observer.reports[0].report.frame_index))
+      << "; logs in " << dir;
   EXPECT_EQ(observer.reports[0].report.frame_index, 0u);
   EXPECT_EQ(observer.reports[1].report.frame_index, 8u);
   EXPECT_TRUE(procs.Running(pose));

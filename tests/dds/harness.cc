@@ -149,6 +149,17 @@ void Observer::Pump(double seconds) {
   } while (Now() < until);
 }
 
+bool Observer::WaitForReportWriters(int count, double timeout_s) {
+  const std::int64_t until = Now() + static_cast<std::int64_t>(timeout_s * 1e9);
+  while (true) {
+    dds_subscription_matched_status_t st;
+    if (dds_get_subscription_matched_status(report_reader_, &st) < 0) return false;
+    if (static_cast<int>(st.current_count) >= count) return true;
+    if (Now() >= until) return false;
+    Pump(0.01);
+  }
+}
+
 const etde_msg_Health* Observer::LatestHealth(const std::string& component) const {
   for (auto it = health.rbegin(); it != health.rend(); ++it) {
     if (component == it->health.component) return &it->health;

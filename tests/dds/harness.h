@@ -83,6 +83,9 @@ class Observer {
     }
     return true;
   }
+  // Waits until the report reader has matched `count` writers (reports are volatile: one
+  // published before the match is not delivered).
+  bool WaitForReportWriters(int count, double timeout_s);
   // Latest health of `component` (nullptr before any).
   const etde_msg_Health* LatestHealth(const std::string& component) const;
   static std::int64_t Now();

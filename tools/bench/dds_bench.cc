@@ -189,25 +189,38 @@ PipelineResult RunPipeline(int domain, double rate, std::uint64_t frames, const 
   return res;
 }
 
+// The frame hop's two topics with the frame QoS (infinite deadline: a ping-pong is not a
+// stream). The ping side writes "ping" and reads "pong"; the pong side the other way round.
+enum class HopSide { kPing, kPong };
+struct HopEndpoints {
+  dds_entity_t reader;
+  dds_entity_t writer;
+};
+HopEndpoints CreateHopEndpoints(Participant& participant, HopSide side) {
+  dds_qos_t* qos = MakeQos(Topic::kFrame, 0.1);
+  dds_qset_deadline(qos, DDS_INFINITY);
+  const auto topic = [&](const char* name) {
+    return Check(
+        dds_create_topic(participant.handle(), &etde_msg_PointCloudFrame_desc, name, qos, nullptr),
+        name);
+  };
+  const dds_entity_t ping_t = topic("etde/bench/ping");
+  const dds_entity_t pong_t = topic("etde/bench/pong");
+  const bool ping = side == HopSide::kPing;
+  const HopEndpoints endpoints{
+      Check(dds_create_reader(participant.handle(), ping ? pong_t : ping_t, qos, nullptr),
+            "hop reader"),
+      Check(dds_create_writer(participant.handle(), ping ? ping_t : pong_t, qos, nullptr),
+            "hop writer")};
+  dds_delete_qos(qos);
+  return endpoints;
+}
+
 // Pong side of the frame hop: echoes every ping frame back.
 int RunPong(int domain) {
   InstallStopHandlers();
   Participant participant(domain, 0.1);
-  dds_qos_t* qos = MakeQos(Topic::kFrame, 0.1);
-  dds_qset_deadline(qos, DDS_INFINITY);
-  const dds_entity_t ping_t =
-      Check(dds_create_topic(participant.handle(), &etde_msg_PointCloudFrame_desc,
-                             "etde/bench/ping", qos, nullptr),
-            "ping topic");
-  const dds_entity_t pong_t =
-      Check(dds_create_topic(participant.handle(), &etde_msg_PointCloudFrame_desc,
-                             "etde/bench/pong", qos, nullptr),
-            "pong topic");
-  const dds_entity_t reader =
-      Check(dds_create_reader(participant.handle(), ping_t, qos, nullptr), "r");
-  const dds_entity_t writer =
-      Check(dds_create_writer(participant.handle(), pong_t, qos, nullptr), "w");
-  dds_delete_qos(qos);
+  const auto [reader, writer] = CreateHopEndpoints(participant, HopSide::kPong);
   ReaderWaitSet waitset(participant.handle(), {reader});
   etde_msg_PointCloudFrame msg{};
   dds_sample_info_t info;
@@ -228,21 +241,7 @@ Percentiles RunHop(int domain, double rate, int samples, const std::string& self
   std::vector<double> rtt;
   {
     Participant participant(domain, 0.1);
-    dds_qos_t* qos = MakeQos(Topic::kFrame, 0.1);
-    dds_qset_deadline(qos, DDS_INFINITY);
-    const dds_entity_t ping_t =
-        Check(dds_create_topic(participant.handle(), &etde_msg_PointCloudFrame_desc,
-                               "etde/bench/ping", qos, nullptr),
-              "ping topic");
-    const dds_entity_t pong_t =
-        Check(dds_create_topic(participant.handle(), &etde_msg_PointCloudFrame_desc,
-                               "etde/bench/pong", qos, nullptr),
-              "pong topic");
-    const dds_entity_t writer =
-        Check(dds_create_writer(participant.handle(), ping_t, qos, nullptr), "w");
-    const dds_entity_t reader =
-        Check(dds_create_reader(participant.handle(), pong_t, qos, nullptr), "r");
-    dds_delete_qos(qos);
+    const auto [reader, writer] = CreateHopEndpoints(participant, HopSide::kPing);
     ReaderWaitSet waitset(participant.handle(), {reader});
     WaitForReaders(writer, 1, 20.0);
     std::this_thread::sleep_for(std::chrono::milliseconds(500));

@@ -139,10 +139,17 @@ void PipePoseEstimator::Reset() {
 }
 
 const PoseResult& PipePoseEstimator::Estimate(const Frame& frame) {
+  return Estimate(frame, {impl_->params.bands.pose_near_m, impl_->params.bands.pose_far_m});
+}
+
+const PoseResult& PipePoseEstimator::Estimate(const Frame& frame, const PoseRange& range) {
   Impl& s = *impl_;
   const PoseParams& pp = s.params.pose;
   s.result = PoseResult{};
-  SampleBandPoints(frame, pp, s.params.bands, s.samples);
+  BandParams bands = s.params.bands;
+  bands.pose_near_m = range.near_m;
+  bands.pose_far_m = range.far_m;
+  SampleBandPoints(frame, pp, bands, s.samples);
   s.result.num_sampled = s.samples.count;
   if (s.samples.count < std::max(pp.min_inliers, 8) ||
       s.samples.band_count[0] < kMinPointsPerBand || s.samples.band_count[1] < kMinPointsPerBand)

@@ -9,6 +9,12 @@
 
 namespace etde {
 
+// X_C range [near_m, far_m] whose two end bands the pose fit samples (§4.1).
+struct PoseRange {
+  double near_m = 0.0;
+  double far_m = 0.0;
+};
+
 class PipePoseEstimator {
  public:
   explicit PipePoseEstimator(const Params& params);
@@ -17,7 +23,11 @@ class PipePoseEstimator {
   PipePoseEstimator& operator=(const PipePoseEstimator&) = delete;
 
   // Allocation-free in steady state. The result stays valid until the next call.
+  // The bands sit at the ends of the configured pose range (BandParams::pose_near_m..pose_far_m).
   const PoseResult& Estimate(const Frame& frame);
+  // The same with the bands at the ends of `range` instead (X_C, metres), e.g. a range cut short
+  // so that a feature known to start inside the configured range stays out of the fit.
+  const PoseResult& Estimate(const Frame& frame, const PoseRange& range);
   // Forget the warm start (e.g. after a gap in the stream).
   void Reset();
 

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+
+#include "etde/pose_fit.h"
 
 namespace etde {
 
@@ -31,41 +34,70 @@ constexpr std::array<Phase, kSamplingStride * kSamplingStride> RookOrder() {
 constexpr auto kPhaseOrder = RookOrder();
 static_assert(kSamplingStride == 8, "RookOrder is written for 3 bits");
 
-}  // namespace
+// Newton steps along the image gradient of a hint's predicted X_C (see the warm variant), and the
+// largest jump of one step in pixels (a step should never leave the neighbourhood of the hint).
+constexpr int kHintNewtonSteps = 3;
+constexpr float kHintMaxJumpPx = 48.0f;
+// When the steps do not land in the cell (or the hint and its 4-neighbours are invalid), the
+// square rings of radius 1..kHintSearchRadius around the last position are tried, pixel by pixel.
+constexpr int kHintSearchRadius = 4;
 
-int CircumferentialCell(float angle, int cells_per_band) {
-  constexpr float kTwoPi = 2.0f * std::numbers::pi_v<float>;
-  const float unit = (angle + std::numbers::pi_v<float>) / kTwoPi;  // [0, 1]
-  const int cell = static_cast<int>(unit * static_cast<float>(cells_per_band));
-  return std::clamp(cell, 0, cells_per_band - 1);
+// The frame as the pass sees it: width × height (height 1 for an unorganized cloud).
+struct Grid {
+  const PointXYZI* points = nullptr;
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+};
+
+Grid GridOf(const Frame& frame) {
+  Grid g;
+  g.width = frame.organized() ? frame.width : static_cast<std::uint32_t>(frame.size());
+  g.height = frame.organized() ? frame.height : (frame.size() > 0 ? 1u : 0u);
+  if (g.width == 0 || g.height == 0 ||
+      frame.size() < static_cast<std::size_t>(g.width) * g.height) {
+    g.width = g.height = 0;
+  }
+  g.points = frame.points.data();
+  return g;
 }
 
-void SampleBandPoints(const Frame& frame, const PoseParams& pose, const BandParams& bands,
-                      SampleSet& out) {
-  const int cells = std::clamp(pose.num_points, 2, kMaxPosePoints) / 2;
-  const int total_cells = 2 * cells;
+// Resets `out` for the pose bands of §4.1 (as far apart as possible: the two ends of the range).
+void Start(const PoseParams& pose, const BandParams& bands, SampleSet& out) {
   out.count = 0;
-  out.cells_per_band = cells;
+  out.cells_per_band = std::clamp(pose.num_points, 2, kMaxPosePoints) / 2;
   out.band_count = {0, 0};
   out.visited = 0;
   out.complete = false;
   out.budget_stop = false;
-  // §4.1: the two bands at the ends of the pose range, as far apart as possible.
+  out.warm = false;
+  out.hinted = 0;
   const float thickness = static_cast<float>(pose.band_thickness_m);
   out.band_lo = {static_cast<float>(bands.pose_near_m),
                  static_cast<float>(bands.pose_far_m) - thickness};
   out.band_hi = {static_cast<float>(bands.pose_near_m) + thickness,
                  static_cast<float>(bands.pose_far_m)};
+}
 
-  std::array<bool, kMaxPosePoints> filled{};
-  const std::uint32_t width =
-      frame.organized() ? frame.width : static_cast<std::uint32_t>(frame.size());
-  const std::uint32_t height = frame.organized() ? frame.height : (frame.size() > 0 ? 1u : 0u);
-  if (width == 0 || height == 0 || frame.size() < static_cast<std::size_t>(width) * height) return;
-  const PointXYZI* points = frame.points.data();
+// Takes point `pixel` into its slot; true when that filled the last cell.
+bool Take(const Grid& grid, std::size_t pixel, int band, int cell,
+          std::array<bool, kMaxPosePoints>& filled, SampleSet& out) {
+  const PointXYZI& p = grid.points[pixel];
+  filled[band * out.cells_per_band + cell] = true;
+  BandSample& s = out.samples[out.count++];
+  s.point = {p.x, p.y, p.z};
+  s.band = static_cast<std::int16_t>(band);
+  s.cell = static_cast<std::int16_t>(cell);
+  s.pixel = static_cast<std::int32_t>(pixel);
+  ++out.band_count[band];
+  return out.count == 2 * out.cells_per_band;
+}
 
-  std::size_t visited = 0;
+// The one pass over the sub-grids in rook order (see SampleBandPoints); cells already `filled`
+// are skipped.
+void RookPass(const Grid& grid, std::array<bool, kMaxPosePoints>& filled, SampleSet& out) {
+  const int cells = out.cells_per_band;
   const int budget_cells = (cells * kBudgetFilledPercent + 99) / 100;
+  std::size_t visited = out.visited;
   for (int subgrid = 0; subgrid < kSamplingStride * kSamplingStride; ++subgrid) {
     const Phase& phase = kPhaseOrder[subgrid];
     if (subgrid == kBudgetSubgrids && out.band_count[0] >= budget_cells &&
@@ -74,11 +106,11 @@ void SampleBandPoints(const Frame& frame, const PoseParams& pose, const BandPara
       out.budget_stop = true;
       return;
     }
-    for (std::uint32_t row = phase.row; row < height; row += kSamplingStride) {
-      const PointXYZI* line = points + static_cast<std::size_t>(row) * width;
-      for (std::uint32_t col = phase.col; col < width; col += kSamplingStride) {
+    for (std::uint32_t row = phase.row; row < grid.height; row += kSamplingStride) {
+      const std::size_t line = static_cast<std::size_t>(row) * grid.width;
+      for (std::uint32_t col = phase.col; col < grid.width; col += kSamplingStride) {
         ++visited;
-        const PointXYZI& p = line[col];
+        const PointXYZI& p = grid.points[line + col];
         // NaN (invalid) compares false, so invalid points never enter a band.
         int band;
         if (p.x >= out.band_lo[0] && p.x < out.band_hi[0]) {
@@ -92,13 +124,7 @@ void SampleBandPoints(const Frame& frame, const PoseParams& pose, const BandPara
         const int cell = CircumferentialCell(std::atan2(p.z, p.y), cells);
         const int slot = band * cells + cell;
         if (filled[slot]) continue;
-        filled[slot] = true;
-        BandSample& s = out.samples[out.count++];
-        s.point = {p.x, p.y, p.z};
-        s.band = static_cast<std::int16_t>(band);
-        s.cell = static_cast<std::int16_t>(cell);
-        ++out.band_count[band];
-        if (out.count == total_cells) {  // §4.1: stop as soon as M points are found
+        if (Take(grid, line + col, band, cell, filled, out)) {  // §4.1: stop at M points
           out.visited = visited;
           out.complete = true;
           return;
@@ -107,6 +133,166 @@ void SampleBandPoints(const Frame& frame, const PoseParams& pose, const BandPara
     }
   }
   out.visited = visited;
+}
+
+}  // namespace
+
+int CircumferentialCell(float angle, int cells_per_band) {
+  constexpr float kTwoPi = 2.0f * std::numbers::pi_v<float>;
+  const float unit = (angle + std::numbers::pi_v<float>) / kTwoPi;  // [0, 1]
+  const int cell = static_cast<int>(unit * static_cast<float>(cells_per_band));
+  return std::clamp(cell, 0, cells_per_band - 1);
+}
+
+void SampleBandPoints(const Frame& frame, const PoseParams& pose, const BandParams& bands,
+                      SampleSet& out) {
+  Start(pose, bands, out);
+  const Grid grid = GridOf(frame);
+  if (grid.width == 0) return;
+  std::array<bool, kMaxPosePoints> filled{};
+  RookPass(grid, filled, out);
+}
+
+bool SamplingHints::AppliesTo(const Frame& frame, const PoseParams& pose,
+                              const BandParams& bands) const {
+  if (!valid) return false;
+  SampleSet probe_bands;  // only its band limits and cell count are used
+  Start(pose, bands, probe_bands);
+  const Grid grid = GridOf(frame);
+  return probe_bands.cells_per_band == cells_per_band && probe_bands.band_lo == band_lo &&
+         probe_bands.band_hi == band_hi && grid.width == width && grid.height == height &&
+         grid.width > 0;
+}
+
+void RecordHints(const SampleSet& samples, const Frame& frame, SamplingHints& hints) {
+  const Grid grid = GridOf(frame);
+  hints.pixel.fill(-1);
+  for (int i = 0; i < samples.count; ++i) {
+    const BandSample& s = samples.samples[i];
+    hints.pixel[s.band * samples.cells_per_band + s.cell] = s.pixel;
+  }
+  hints.cells_per_band = samples.cells_per_band;
+  hints.band_lo = samples.band_lo;
+  hints.band_hi = samples.band_hi;
+  hints.width = grid.width;
+  hints.height = grid.height;
+  hints.valid = grid.width > 0;
+}
+
+void SampleBandPoints(const Frame& frame, const PoseParams& pose, const BandParams& bands,
+                      const SamplingHints& hints, const EllipticCylinder& previous,
+                      SampleSet& out) {
+  if (!hints.AppliesTo(frame, pose, bands)) {
+    SampleBandPoints(frame, pose, bands, out);
+    return;
+  }
+  Start(pose, bands, out);
+  out.warm = true;
+  const Grid grid = GridOf(frame);
+  const int cells = out.cells_per_band;
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  std::size_t visited = 0;
+  // X_C at which the ray through pixel (row, col) meets the previous model: depends on the ray's
+  // direction only, never on the measured range. NaN for an invalid pixel or a missed ray.
+  const auto predicted_x = [&](std::int64_t row, std::int64_t col) -> float {
+    if (row < 0 || col < 0 || row >= grid.height || col >= grid.width) return kNaN;
+    ++visited;
+    const PointXYZI& p = grid.points[static_cast<std::size_t>(row) * grid.width + col];
+    if (!p.valid()) return kNaN;
+    const Eigen::Vector3d u = Eigen::Vector3d(p.x, p.y, p.z).normalized();
+    return static_cast<float>(RayCylinderRange(previous, u) * u.x());
+  };
+  // One-sided where a neighbour is invalid, NaN when both are.
+  const auto slope = [](float x, float plus, float minus) {
+    if (std::isfinite(plus) && std::isfinite(minus)) return 0.5f * (plus - minus);
+    if (std::isfinite(plus)) return plus - x;
+    return x - minus;  // NaN when minus is NaN
+  };
+  std::array<bool, kMaxPosePoints> filled{};
+  bool complete = false;
+  for (int slot = 0; slot < 2 * cells && !complete; ++slot) {
+    if (hints.pixel[slot] < 0) continue;
+    const int band = slot / cells, cell = slot % cells;
+    const float lo = out.band_lo[band], hi = out.band_hi[band];
+    const float target = 0.5f * (lo + hi);
+    std::int64_t row = hints.pixel[slot] / grid.width, col = hints.pixel[slot] % grid.width;
+    // Whether the ray through (r, c) meets the previous model in this cell's band, and its angle
+    // is in the cell.
+    const auto in_cell = [&](std::int64_t r, std::int64_t c) {
+      const float x = predicted_x(r, c);
+      if (!(x >= lo && x < hi)) return false;
+      const PointXYZI& p = grid.points[static_cast<std::size_t>(r) * grid.width + c];
+      return CircumferentialCell(std::atan2(p.z, p.y), cells) == cell;
+    };
+    bool taken = false;
+    for (int step = 0; step <= kHintNewtonSteps; ++step) {
+      float x = predicted_x(row, col);
+      if (!std::isfinite(x)) {  // a dropout at the hint: the first valid 4-neighbour instead
+        constexpr int kNeighbours[4][2] = {{0, 1}, {0, -1}, {1, 0}, {-1, 0}};
+        for (const auto& d : kNeighbours) {
+          x = predicted_x(row + d[0], col + d[1]);
+          if (std::isfinite(x)) {
+            row += d[0];
+            col += d[1];
+            break;
+          }
+        }
+        if (!std::isfinite(x)) break;
+      }
+      const std::size_t pixel = static_cast<std::size_t>(row) * grid.width + col;
+      const PointXYZI& p = grid.points[pixel];
+      if (x >= lo && x < hi) {
+        // In the band; taken only in its own cell (a step may cross into the next one).
+        if (CircumferentialCell(std::atan2(p.z, p.y), cells) == cell) {
+          complete = Take(grid, pixel, band, cell, filled, out);
+          taken = true;
+        }
+        break;
+      }
+      if (grid.height <= 1 || step == kHintNewtonSteps) break;
+      // Newton step toward the band's centre along the image gradient of the predicted X_C.
+      const float x_row = slope(x, predicted_x(row + 1, col), predicted_x(row - 1, col));
+      const float x_col = slope(x, predicted_x(row, col + 1), predicted_x(row, col - 1));
+      const float g2 = x_row * x_row + x_col * x_col;
+      if (!(g2 > 0.0f) || !std::isfinite(g2)) break;
+      const float scale = (target - x) / g2;
+      const float d_row = std::clamp(scale * x_row, -kHintMaxJumpPx, kHintMaxJumpPx);
+      const float d_col = std::clamp(scale * x_col, -kHintMaxJumpPx, kHintMaxJumpPx);
+      const std::int64_t next_row = std::clamp<std::int64_t>(
+          row + std::lround(d_row), 0, static_cast<std::int64_t>(grid.height) - 1);
+      const std::int64_t next_col = std::clamp<std::int64_t>(
+          col + std::lround(d_col), 0, static_cast<std::int64_t>(grid.width) - 1);
+      if (next_row == row && next_col == col) break;
+      row = next_row;
+      col = next_col;
+    }
+    // Rings around the last position (a patch of dropouts, or a cell edge the steps crossed).
+    for (int radius = 1; !taken && grid.height > 1 && radius <= kHintSearchRadius; ++radius) {
+      for (int dr = -radius; dr <= radius && !taken; ++dr) {
+        const int dc_step = (dr == -radius || dr == radius) ? 1 : 2 * radius;
+        for (int dc = -radius; dc <= radius && !taken; dc += dc_step) {
+          if (!in_cell(row + dr, col + dc)) continue;
+          complete = Take(grid, static_cast<std::size_t>(row + dr) * grid.width + (col + dc), band,
+                          cell, filled, out);
+          taken = true;
+        }
+      }
+    }
+  }
+  out.hinted = out.count;
+  out.visited = visited;
+  if (complete) {
+    out.complete = true;
+    return;
+  }
+  // The budget rule met by the hints: the cells still empty were cut by the view (or lost with
+  // their surroundings), and looking for them would cost sub-grids of memory traffic.
+  const int budget_cells = (cells * kBudgetFilledPercent + 99) / 100;
+  if (out.band_count[0] >= budget_cells && out.band_count[1] >= budget_cells) {
+    out.budget_stop = true;
+    return;
+  }
+  RookPass(grid, filled, out);
 }
 
 }  // namespace etde

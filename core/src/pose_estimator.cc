@@ -37,6 +37,7 @@ struct PipePoseEstimator::Impl {
   PoseStatus RobustFit(EllipticCylinder& model);
   bool Plausible(const EllipticCylinder& model) const;
   const PoseResult& Fail(PoseStatus status) {
+    hints.Clear();  // an untrusted frame leaves nothing to warm-start the sampling from
     result.status = status;
     result.pose = PipePose{};
     return result;
@@ -44,10 +45,12 @@ struct PipePoseEstimator::Impl {
 
   Params params;
   SampleSet samples;
+  SamplingHints hints;  // the last trusted frame's sample pixels (warm sampling)
   std::unique_ptr<CylinderFitter> fitter;
   std::array<double, kMaxPosePoints> residuals{};
   std::array<double, kMaxPosePoints> scratch{};
-  std::array<double, kMaxPosePoints> sigma{};  // relative range noise of each sample
+  std::array<double, kMaxPosePoints> sigma{};          // relative range noise of each sample
+  std::array<bool, kMaxPosePoints> previous_inlier{};  // the last gate's verdicts
   bool has_previous = false;
   EllipticCylinder previous;  // last trusted model, roll-aligned (its rotation is the SCS's)
   PoseResult result;
@@ -56,9 +59,9 @@ struct PipePoseEstimator::Impl {
 // Gate-and-solve rounds on the same samples: (1) gate the points by their residual under the
 // start model (at least pose.outlier_threshold_m) and solve; (2..kSolves) re-gate with the
 // adaptive threshold of the current solution and solve again from it; finally count the inliers
-// of the final model. A minority of wrong points (flying pixels, dropouts' neighbours, a
-// feature's start inside a band) is removed by the gates; the symmetric cut does not bias the
-// along-ray fit.
+// of the final model (earlier when a gate keeps exactly the points the last solve used). A minority
+// of wrong points (flying pixels, dropouts' neighbours, a feature's start inside a band) is removed
+// by the gates; the symmetric cut does not bias the along-ray fit.
 PoseStatus PipePoseEstimator::Impl::RobustFit(EllipticCylinder& model) {
   const PoseParams& pp = params.pose;
   const int n = std::min(samples.count, fitter->capacity());
@@ -96,11 +99,14 @@ PoseStatus PipePoseEstimator::Impl::RobustFit(EllipticCylinder& model) {
     const double r_threshold = stage == 0 ? z_threshold : pp.outlier_threshold_m;
     int kept = 0;
     double sum_sq = 0.0;
+    bool same_set = stage > 0;
     for (int i = 0; i < n; ++i) {
       // NaN is never an inlier.
       const bool inlier = (stage == 0 || std::abs(residuals[i] / sigma[i]) <= z_threshold) &&
                           std::abs(residuals[i]) <= r_threshold;
       fitter->SetWeight(i, inlier ? 1.0 / sigma[i] : 0.0);
+      same_set = same_set && inlier == previous_inlier[i];
+      previous_inlier[i] = inlier;
       if (inlier) {
         ++kept;
         sum_sq += residuals[i] * residuals[i];
@@ -108,7 +114,9 @@ PoseStatus PipePoseEstimator::Impl::RobustFit(EllipticCylinder& model) {
     }
     result.num_inliers = kept;
     if (kept < pp.min_inliers) return PoseStatus::kTooManyOutliers;
-    if (stage == kSolves) {
+    // The model already solves this very inlier set (only the noise weights moved with it, by a
+    // fraction of a per cent): another solve would return it again, so this gate is the last.
+    if (stage == kSolves || same_set) {
       result.rms_residual_m = std::sqrt(sum_sq / kept);
       break;
     }
@@ -136,6 +144,7 @@ PipePoseEstimator::~PipePoseEstimator() {
 
 void PipePoseEstimator::Reset() {
   impl_->has_previous = false;
+  impl_->hints.Clear();
 }
 
 const PoseResult& PipePoseEstimator::Estimate(const Frame& frame) {
@@ -149,7 +158,13 @@ const PoseResult& PipePoseEstimator::Estimate(const Frame& frame, const PoseRang
   BandParams bands = s.params.bands;
   bands.pose_near_m = range.near_m;
   bands.pose_far_m = range.far_m;
-  SampleBandPoints(frame, pp, bands, s.samples);
+  // Warm sampling from the last trusted frame's pixels, tested against its model (selection
+  // independent of this frame's range noise); the cold one-pass scheme otherwise.
+  if (s.has_previous && s.hints.AppliesTo(frame, pp, bands)) {
+    SampleBandPoints(frame, pp, bands, s.hints, s.previous, s.samples);
+  } else {
+    SampleBandPoints(frame, pp, bands, s.samples);
+  }
   s.result.num_sampled = s.samples.count;
   if (s.samples.count < std::max(pp.min_inliers, 8) ||
       s.samples.band_count[0] < kMinPointsPerBand || s.samples.band_count[1] < kMinPointsPerBand)
@@ -190,6 +205,7 @@ const PoseResult& PipePoseEstimator::Estimate(const Frame& frame, const PoseRang
   s.result.pose = PoseFromCylinder(scs);
   s.previous = scs;
   s.has_previous = true;
+  RecordHints(s.samples, frame, s.hints);
   return s.result;
 }
 

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 
+#include "etde/point_skip.h"
+
 namespace etde {
 
 void TransformToScs(const Frame& frame, const PipePose& pose, int point_skip, double x_min,
@@ -15,27 +17,32 @@ void TransformToScs(const Frame& frame, const PipePose& pose, int point_skip, do
   const float r20 = r(2, 0), r21 = r(2, 1), r22 = r(2, 2);
   const float dy = static_cast<float>(pose.dy), dz = static_cast<float>(pose.dz);
   const float lo = static_cast<float>(x_min), hi = static_cast<float>(x_max);
-  const std::size_t skip = static_cast<std::size_t>(std::max(1, point_skip));
-  const std::size_t n = frame.size();
+  // §5: the shared skipping pattern (a lattice of rows × columns on an organized frame).
+  const PointSkipPattern pattern = MakePointSkipPattern(point_skip, frame);
+  const std::size_t step = pattern.col_stride;
+  const std::size_t cols = pattern.cols();
   const PointXYZI* points = frame.points.data();
 
-  // Blocks of strided points: first X_S of the whole block (a branch-free loop the compiler
-  // vectorises), then the band test and the full transform of the points that pass.
+  // Per selected row, blocks of strided points: first X_S of the whole block (a branch-free loop
+  // the compiler vectorises), then the band test and the full transform of the points that pass.
   // Invalid points are NaN, so their X_S fails the band test without a separate check.
   constexpr std::size_t kBlock = 256;
   alignas(32) std::array<float, kBlock> xs;
-  for (std::size_t base = 0; base < n; base += kBlock * skip) {
-    const std::size_t m = std::min(kBlock, (n - base + skip - 1) / skip);
-    const PointXYZI* block = points + base;
-    for (std::size_t k = 0; k < m; ++k) {
-      const PointXYZI& p = block[k * skip];
-      xs[k] = r00 * p.x + r01 * p.y + r02 * p.z;
-    }
-    for (std::size_t k = 0; k < m; ++k) {
-      if (!(xs[k] >= lo && xs[k] < hi)) continue;
-      const PointXYZI& p = block[k * skip];
-      out.Push({xs[k], r10 * p.x + r11 * p.y + r12 * p.z + dy,
-                r20 * p.x + r21 * p.y + r22 * p.z + dz, p.intensity});
+  for (std::uint32_t row = 0; row < pattern.height; row += pattern.row_stride) {
+    const PointXYZI* line = points + static_cast<std::size_t>(row) * pattern.width;
+    for (std::size_t first = 0; first < cols; first += kBlock) {
+      const std::size_t m = std::min(kBlock, cols - first);
+      const PointXYZI* block = line + first * step;
+      for (std::size_t k = 0; k < m; ++k) {
+        const PointXYZI& p = block[k * step];
+        xs[k] = r00 * p.x + r01 * p.y + r02 * p.z;
+      }
+      for (std::size_t k = 0; k < m; ++k) {
+        if (!(xs[k] >= lo && xs[k] < hi)) continue;
+        const PointXYZI& p = block[k * step];
+        out.Push({xs[k], r10 * p.x + r11 * p.y + r12 * p.z + dy,
+                  r20 * p.x + r21 * p.y + r22 * p.z + dz, p.intensity});
+      }
     }
   }
 }

@@ -1,5 +1,6 @@
-// Pose estimation (§4.1): the cylinder geometry helpers, recovery of known poses from the
-// closed-form ray cast (independent expectation), roll from gravity, and every failure reason.
+// Pose estimation (§4.1): the cylinder geometry helpers, the fit's analytic derivatives, recovery
+// of known poses from the closed-form ray cast (independent expectation), roll from gravity, and
+// every failure reason.
 #include "etde/pose_fit.h"
 
 #include <gtest/gtest.h>
@@ -75,6 +76,56 @@ TEST(PoseGeometry, PoseCylinderRoundTripAndRayRange) {
     const Eigen::Vector3d wall = dir * test::StraightPipeRange(truth, dir);
     EXPECT_NEAR(PointResidual(CylinderFromPose(truth), PoseResidual::kAlongRay, wall), 0, 1e-12);
     EXPECT_NEAR(PointResidual(CylinderFromPose(truth), PoseResidual::kCanonical, wall), 0, 1e-12);
+  }
+}
+
+// The model at parameters x about `base`, built from PointResidualJacobian's documentation.
+EllipticCylinder Perturbed(const EllipticCylinder& base, const std::array<double, 7>& x) {
+  EllipticCylinder m;
+  m.rotation = (Eigen::AngleAxisd(x[4], Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(x[3], Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix() *
+               base.rotation;
+  m.offset = {x[5], x[6]};
+  const double q0 = 1.0 / (x[0] * x[0]);
+  m.conic << q0 * (1.0 + x[1]), q0 * x[2], q0 * x[2], q0 * (1.0 - x[1]);
+  return m;
+}
+
+TEST(PoseGeometry, ResidualJacobianMatchesFiniteDifferences) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (PoseResidual kind : {PoseResidual::kAlongRay, PoseResidual::kCanonical}) {
+    for (int trial = 0; trial < 40; ++trial) {
+      const PipePose pose = RandomPose(rng);
+      const EllipticCylinder model = CylinderFromPose(pose);
+      // The model's parameters: r0 from the conic's mean, k1, k2 its ovality, no tilt.
+      const double q0 = 0.5 * (model.conic(0, 0) + model.conic(1, 1));
+      const std::array<double, 7> x0{1.0 / std::sqrt(q0),
+                                     (model.conic(0, 0) - model.conic(1, 1)) / (2.0 * q0),
+                                     model.conic(0, 1) / q0,
+                                     0.0,
+                                     0.0,
+                                     model.offset.x(),
+                                     model.offset.y()};
+      // A point near the wall in the pose bands, off it by a few mm (noise).
+      const Eigen::Vector3d dir = Eigen::Vector3d(1.0, 0.45 * u(rng), 0.45 * u(rng)).normalized();
+      const double range = test::StraightPipeRange(pose, dir);
+      if (!std::isfinite(range)) continue;
+      const Eigen::Vector3d p = (range + 0.005 * u(rng)) * dir;
+      const std::array<double, 7> jacobian = PointResidualJacobian(model, kind, p);
+      for (int j = 0; j < 7; ++j) {
+        const double h = j == 0 ? 1e-6 : 1e-7;
+        std::array<double, 7> plus = x0, minus = x0;
+        plus[j] += h;
+        minus[j] -= h;
+        const double numeric = (PointResidual(Perturbed(model, plus), kind, p) -
+                                PointResidual(Perturbed(model, minus), kind, p)) /
+                               (2.0 * h);
+        EXPECT_NEAR(jacobian[j], numeric, 1e-5 * std::max(1.0, std::abs(numeric)))
+            << kPoseResidualNames[int(kind)] << " parameter " << j << " trial " << trial;
+      }
+    }
   }
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 
+#include "etde/point_skip.h"
+
 namespace etde::test {
 
 void TubeScene::AddSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) {
@@ -173,16 +175,15 @@ void MakeWorkItems(const Frame& frame, const PipeSection& pipe, const Params& pa
   header.pipe = pipe;
   elbow.header = header;
   tee.header = header;
-  const std::size_t skip = static_cast<std::size_t>(std::max(1, params.point_skip));
-  for (std::size_t i = 0; i < frame.size(); i += skip) {
-    const PointXYZI& p = frame.points[i];
-    if (!p.valid() || !(p.x >= params.bands.etde_near_m && p.x < params.bands.etde_far_m)) continue;
+  // The core's one definition of which points N_p keeps (§5).
+  ForEachSkippedPoint(frame, params.point_skip, [&](const PointXYZI& p) {
+    if (!p.valid() || !(p.x >= params.bands.etde_near_m && p.x < params.bands.etde_far_m)) return;
     const ScsPoint s{p.x, p.y, p.z, p.intensity};
     elbow.points.Push(s);
     const double rho = std::hypot(static_cast<double>(p.y), static_cast<double>(p.z));
     if (rho > pipe.WallRadius(std::atan2(p.z, p.y)) + params.detection.wall_margin_m)
       tee.points.Push(s);
-  }
+  });
 }
 
 PipePose AxisPose(double r) {

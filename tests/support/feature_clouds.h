@@ -81,8 +81,9 @@ void RenderScene(const TubeScene& scene, const CameraParams& camera, const PipeP
                  Frame& out, double range_sigma_m = 0.0, std::uint64_t seed = 1);
 
 // The work items the partition would build, computed independently of it (and of the pose
-// estimator) for a frame whose camera frame IS the SCS (identity pose, lens on the axis): every
-// `params.point_skip`-th pixel with x in the ETDE band; the tee item keeps the points with
+// estimator) for a frame whose camera frame IS the SCS (identity pose, lens on the axis): the
+// pixels of the N_p skip pattern (etde/point_skip.h) with x in the ETDE band; the tee item keeps
+// the points with
 // ρ > PipeSection::WallRadius(θ) + wall_margin_m.
 void MakeWorkItems(const Frame& scs_frame, const PipeSection& pipe, const Params& params,
                    ElbowWorkItem& elbow, TeeWorkItem& tee);

@@ -11,6 +11,7 @@
 
 #include "etde/band_sampling.h"
 #include "etde/bench/pcl_cylinder_baseline.h"
+#include "etde/point_skip.h"
 #include "etde/pose_estimator.h"
 #include "etde/scs_transform.h"
 #include "etde/sim/scenario.h"
@@ -58,8 +59,8 @@ void BM_PoseSampleFitTransform(benchmark::State& state) {
   Params params = data.params;
   params.pose.residual = static_cast<PoseResidual>(state.range(0));
   PipePoseEstimator estimator(params);
-  ScsCloud cloud(static_cast<std::size_t>(params.camera.width) * params.camera.height /
-                 params.point_skip);
+  ScsCloud cloud(
+      MakePointSkipPattern(params.point_skip, params.camera.width, params.camera.height).count());
   // range(1): distinct frames cycled through. 16 frames (78 MB) come from DRAM each call, as a
   // new camera frame would; 1 frame stays in cache as far as it fits.
   const std::size_t distinct = static_cast<std::size_t>(state.range(1));
@@ -109,8 +110,8 @@ void BM_TransformToScs(benchmark::State& state) {
   const Params& params = data.params;
   PipePoseEstimator estimator(params);
   const PipePose pose = estimator.Estimate(data.frames[0]).pose;
-  ScsCloud cloud(static_cast<std::size_t>(params.camera.width) * params.camera.height /
-                 params.point_skip);
+  ScsCloud cloud(
+      MakePointSkipPattern(params.point_skip, params.camera.width, params.camera.height).count());
   std::size_t k = 0;
   for (auto _ : state) {
     TransformToScs(data.frames[k++ % data.frames.size()], pose, params.point_skip,

@@ -2,8 +2,10 @@
 // residual fit and PCL's RANSAC cylinder on the same simulated straight-pipe frames over a sweep
 // of poses (roll all around, pitch/yaw up to ±3°, offsets up to ±30 mm, ovality up to 1 %) and
 // prints, per method, diameter errors (median, 95th percentile, bias), pitch/yaw/roll and offset
-// errors, failures by reason and the time per frame.
+// errors, failures by reason and the time per frame; then the diameter bias of both residuals
+// at several noise scales (default 1, 4, 8) and their ratio.
 //   etde-pose-eval [--sequences 40] [--frames 30] [--seed 1] [--source sim|closed-form]
+//                  [--bias-noise 1,4,8] [--no-bias]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
@@ -42,6 +44,9 @@ struct Options {
   bool pcl = true;
   bench::PclCylinderOptions pcl_options;
   bool quiet = false;
+  // The bias table: the same sweep, along-ray and canonical only, at each of these noise scales.
+  std::vector<double> bias_noise_scales{1.0, 4.0, 8.0};
+  bool bias = true;
 };
 
 // One straight-pipe sequence of the sweep: the pipe and the PIG's motion along it.
@@ -255,15 +260,22 @@ void PrintTargets(const Errors& ray, const Errors& canonical) {
   }
 }
 
-int Run(const Options& options, const Params& base) {
+struct SweepErrors {
+  Errors ray, canonical, pcl;
+};
+
+// The sweep: `options.sequences` straight-pipe sequences of `options.frames` frames, both
+// residuals (and PCL when `with_pcl`) on the same frames. `label` prefixes the progress line.
+SweepErrors RunSweep(const Options& options, const Params& base, bool with_pcl,
+                     const std::string& label) {
   Params ray_params = base, canonical_params = base;
   ray_params.pose.residual = PoseResidual::kAlongRay;
   canonical_params.pose.residual = PoseResidual::kCanonical;
   PipePoseEstimator ray(ray_params), canonical(canonical_params);
   std::optional<bench::PclCylinderBaseline> pcl;
-  if (options.pcl) pcl.emplace(base, options.pcl_options);
+  if (with_pcl) pcl.emplace(base, options.pcl_options);
   FrameSource source(options, base);
-  Errors e_ray, e_canonical, e_pcl;
+  SweepErrors e;
   Frame frame;
   PipePose truth;
   std::mt19937_64 rng(options.seed);
@@ -280,21 +292,86 @@ int Run(const Options& options, const Params& base) {
       source.Render(k, frame, truth);
       auto t0 = Clock::now();
       const PoseResult& r = ray.Estimate(frame);
-      Score(r, truth, ms_since(t0), e_ray);
+      Score(r, truth, ms_since(t0), e.ray);
       t0 = Clock::now();
       const PoseResult& c = canonical.Estimate(frame);
-      Score(c, truth, ms_since(t0), e_canonical);
+      Score(c, truth, ms_since(t0), e.canonical);
       if (pcl) {
         t0 = Clock::now();
         const PoseResult p = pcl->Estimate(frame);
-        Score(p, truth, ms_since(t0), e_pcl);
+        Score(p, truth, ms_since(t0), e.pcl);
       }
       const int done = s * options.frames + k + 1;
       if (!options.quiet && (done % 20 == 0 || done == total))
-        std::fprintf(stderr, "\retde-pose-eval: frame %d / %d", done, total);
+        std::fprintf(stderr, "\retde-pose-eval: %sframe %d / %d", label.c_str(), done, total);
     }
   }
   if (!options.quiet) std::fprintf(stderr, "\n");
+  return e;
+}
+
+int Failures(const Errors& e) {
+  int n = 0;
+  for (const auto& [reason, count] : e.failures) n += count;
+  return n;
+}
+
+// The Done-when's bias criterion at several noise levels: the mean signed D error of each
+// residual on the same frames, and their ratio (target: along-ray at most a third of canonical).
+// A ratio is only meaningful where the canonical bias is clearly non-zero (> 2 standard errors).
+// The configured pose.outlier_threshold_m is a cap in metres; at several times the default noise
+// the far band's range noise (σ ≈ 4 mm · scale at grazing incidence) reaches it and frames fail
+// as too_many_outliers, so above scale 1 each level is also run with the cap scaled with the
+// noise (the same gate in units of σ), which leaves the residuals themselves to compare.
+// `main`: the main table's sweep (at options.noise_scale, configured gate), reused for that row.
+void PrintBiasTable(const Options& options, const Params& base, const SweepErrors& main) {
+  struct Row {
+    double scale = 1.0;
+    double threshold = 0.0;
+    SweepErrors e;
+  };
+  std::vector<Row> rows;
+  for (double scale : options.bias_noise_scales) {
+    for (const bool scaled_gate : {false, true}) {
+      if (scaled_gate && !(scale > 1.0)) continue;
+      Options o = options;
+      o.noise_scale = scale;
+      Params p = base;
+      if (scaled_gate) p.pose.outlier_threshold_m *= scale;
+      if (!scaled_gate && scale == options.noise_scale) {
+        rows.push_back({scale, p.pose.outlier_threshold_m, main});
+        continue;
+      }
+      char label[64];
+      std::snprintf(label, sizeof label, "bias table, noise x%g, gate %.3f m: ", scale,
+                    p.pose.outlier_threshold_m);
+      rows.push_back({scale, p.pose.outlier_threshold_m, RunSweep(o, p, false, label)});
+    }
+  }
+  std::printf(
+      "\nDmean bias (mean signed (D_max+D_min)/2 error, mm) by noise scale, %d x %d frames:\n",
+      options.sequences, options.frames);
+  std::printf("%-7s %-9s | %-16s %5s | %-16s %5s | %-8s %s\n", "noise", "gate m", "along_ray",
+              "fail", "canonical", "fail", "ratio", "target ratio <= 0.333");
+  for (const Row& row : rows) {
+    const double b_ray = Mean(row.e.ray.d_mean_signed);
+    const double b_can = Mean(row.e.canonical.d_mean_signed);
+    const double se_can = StandardError(row.e.canonical.d_mean_signed);
+    char ray[32], can[32];
+    std::snprintf(ray, sizeof ray, "%+.3f ± %.3f", b_ray, StandardError(row.e.ray.d_mean_signed));
+    std::snprintf(can, sizeof can, "%+.3f ± %.3f", b_can, se_can);
+    const double ratio = std::abs(b_ray) / std::abs(b_can);
+    const char* verdict = !(std::abs(b_can) > 2.0 * se_can)
+                              ? "not significant (canonical bias within 2 se of 0)"
+                          : std::abs(b_ray) <= std::abs(b_can) / 3.0 ? "met"
+                                                                     : "NOT met";
+    std::printf("x%-6g %-9.3f | %-16s %5d | %-16s %5d | %-8.3f %s\n", row.scale, row.threshold, ray,
+                Failures(row.e.ray), can, Failures(row.e.canonical), ratio, verdict);
+  }
+}
+
+int Run(const Options& options, const Params& base) {
+  const SweepErrors e = RunSweep(options, base, options.pcl, "");
   const bench::PclCylinderOptions& po = options.pcl_options;
   std::printf(
       "etde-pose-eval: source %s, %d sequences x %d frames, seed %llu, noise scale %.2f, "
@@ -303,11 +380,13 @@ int Run(const Options& options, const Params& base) {
       static_cast<unsigned long long>(options.seed), options.noise_scale, base.pose.num_points,
       po.point_skip, po.normal_neighbours, po.distance_threshold_m, po.normal_distance_weight,
       po.max_iterations);
-  std::vector<std::pair<std::string, Errors>> rows{{"along_ray", e_ray},
-                                                   {"canonical", e_canonical}};
-  if (pcl) rows.emplace_back("pcl_ransac", e_pcl);
+  std::vector<std::pair<std::string, Errors>> rows{{"along_ray", e.ray},
+                                                   {"canonical", e.canonical}};
+  if (options.pcl) rows.emplace_back("pcl_ransac", e.pcl);
   PrintTable(rows);
-  PrintTargets(e_ray, e_canonical);
+  PrintTargets(e.ray, e.canonical);
+  std::fflush(stdout);
+  if (options.bias && !options.bias_noise_scales.empty()) PrintBiasTable(options, base, e);
   return io::kExitOk;
 }
 
@@ -350,6 +429,12 @@ int main(int argc, char** argv) {
   app.add_option("--pcl-axis-angle", options.pcl_options.max_axis_angle_deg,
                  "PCL baseline: axis within this angle of camera X (0: unconstrained), deg")
       ->check(CLI::Range(0.0, 90.0));
+  app.add_option("--bias-noise", options.bias_noise_scales,
+                 "noise scales of the bias table printed after the main table")
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  app.add_flag("--no-bias{false}", options.bias, "skip the bias table (one sweep per level)");
   app.add_flag("-q,--quiet", options.quiet, "no progress output");
   if (const auto code = etde::io::ParseCommandLine(app, argc, argv)) return *code;
   return etde::io::RunReportingErrors("etde-pose-eval", [&] {

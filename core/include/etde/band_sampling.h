@@ -20,9 +20,10 @@ inline constexpr int kMaxPosePoints = 256;
 inline constexpr int kSamplingStride = 8;
 
 struct BandSample {
-  Eigen::Vector3f point;  // camera frame, metres
-  std::int16_t band = 0;  // 0 = near band, 1 = far band
-  std::int16_t cell = 0;  // circumferential cell within the band, 0..cells_per_band-1
+  Eigen::Vector3f point;   // camera frame, metres
+  std::int16_t band = 0;   // 0 = near band, 1 = far band
+  std::int16_t cell = 0;   // circumferential cell within the band, 0..cells_per_band-1
+  std::int32_t pixel = 0;  // index of the point in Frame::points
 };
 
 struct SampleSet {
@@ -32,9 +33,11 @@ struct SampleSet {
   std::array<int, 2> band_count{0, 0};
   std::array<float, 2> band_lo{0.0f, 0.0f};  // X_C range of each band, [lo, hi)
   std::array<float, 2> band_hi{0.0f, 0.0f};
-  std::size_t visited = 0;   // points examined before the pass ended
+  std::size_t visited = 0;   // points examined before the pass ended (hint tests included)
   bool complete = false;     // every cell filled, so the pass stopped early
   bool budget_stop = false;  // stopped by the budget rule (see SampleBandPoints)
+  bool warm = false;         // hints were tried first (the warm variant of SampleBandPoints)
+  int hinted = 0;            // cells the hints filled (the first `hinted` samples)
 };
 
 // Budget rule: after the first kBudgetSubgrids sub-grids (1/8 of the frame) the pass also stops
@@ -66,5 +69,46 @@ int CircumferentialCell(float angle, int cells_per_band);
 // near the axis this is within a few degrees of the angle about the pipe axis).
 void SampleBandPoints(const Frame& frame, const PoseParams& pose, const BandParams& bands,
                       SampleSet& out);
+
+struct EllipticCylinder;  // pose_fit.h
+
+// Warm start of the sampling: per cell, the pixel that filled it in the previous frame, kept
+// only after a trusted fit and only for the same bands, cell count and frame geometry.
+struct SamplingHints {
+  std::array<std::int32_t, kMaxPosePoints> pixel{};  // per slot band·(M/2) + cell; -1: none
+  int cells_per_band = 0;
+  std::array<float, 2> band_lo{0.0f, 0.0f};
+  std::array<float, 2> band_hi{0.0f, 0.0f};
+  std::uint32_t width = 0;   // frame geometry the pixels index
+  std::uint32_t height = 0;  // (1 for an unorganized cloud)
+  bool valid = false;
+
+  void Clear() { valid = false; }
+  // Whether the hints were recorded for these bands (SampleSet::band_lo/hi, cells) and a frame
+  // of this geometry.
+  bool AppliesTo(const Frame& frame, const PoseParams& pose, const BandParams& bands) const;
+};
+
+// Records the pixel of every sample of `samples` (taken from `frame`) as its cell's hint.
+void RecordHints(const SampleSet& samples, const Frame& frame, SamplingHints& hints);
+
+// The warm variant. Each hinted cell is tried first at its hinted pixel, and the pixel is taken
+// when the ray through it meets `previous` (the last trusted pipe model, camera to pipe) inside
+// the cell's band and the ray's angle is in the cell. The test uses only the pixel's ray
+// direction (a ToF range error lies along the ray, so the direction is exact) and the previous
+// model, never the measured range: which pixels are selected does not depend on this frame's
+// range noise. (Selecting by the measured X_C does: near the far band, where σ approaches δ_B,
+// the points whose noise kept them inside the band are not a fair sample of the wall, and the
+// fitted diameter shifts by a few tenths of a millimetre at 8× the default noise.) A hinted
+// pixel whose ray has moved out of the band (the camera tilted or moved) is followed along the
+// image gradient of that X_C, a Newton step or three, using the rays of its neighbours; a
+// dropout at the hint is replaced by a neighbour, and when neither lands in the cell the pixels
+// of the square rings around the last position (radius up to 4) are tried with the same test.
+// Only if the hints then leave a band below the budget rule (a large move, or a frame unlike the
+// last) does the cold pass above (measured X_C, the paper's test) look for the cells still empty;
+// otherwise those stay empty (cut by the view, like the cells that had no hint).
+// Never allocates; deterministic.
+void SampleBandPoints(const Frame& frame, const PoseParams& pose, const BandParams& bands,
+                      const SamplingHints& hints, const EllipticCylinder& previous, SampleSet& out);
 
 }  // namespace etde

@@ -1,6 +1,8 @@
 // Camera pose and straight-pipe estimation (§4.1): linear-time band sampling, then a
 // Levenberg–Marquardt fit of β to an elliptic cylinder (along-ray residual, RU-EPD), with the
-// SCS roll from the gravity vector (SPPE). Warm-starts from the previous trusted frame.
+// SCS roll from the gravity vector (SPPE). Warm-starts from the previous trusted frame: the fit
+// from its model, the sampling from its pixels (tested against that model, so the points chosen
+// do not depend on this frame's range noise; see band_sampling.h).
 #pragma once
 
 #include "etde/frame.h"
@@ -28,7 +30,8 @@ class PipePoseEstimator {
   // The same with the bands at the ends of `range` instead (X_C, metres), e.g. a range cut short
   // so that a feature known to start inside the configured range stays out of the fit.
   const PoseResult& Estimate(const Frame& frame, const PoseRange& range);
-  // Forget the warm start (e.g. after a gap in the stream).
+  // Forget the warm start, model and sampling hints (e.g. after a gap in the stream). The hints
+  // also lapse by themselves after an untrusted frame or when the range changes.
   void Reset();
 
  private:

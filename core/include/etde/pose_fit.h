@@ -1,6 +1,7 @@
 // The elliptic-cylinder model of a straight pipe seen from the camera, and its Levenberg–Marquardt
 // fit to the band samples (§4.1 with the SPPE scheme, the paper's [17]; residual after RU-EPD,
-// reference.md). Fixed-size buffers and a fixed-size ceres::TinySolver: no allocation per solve.
+// reference.md). Fixed-size buffers and a fixed-size ceres::TinySolver with analytic derivatives:
+// no allocation per solve.
 #pragma once
 
 #include <Eigen/Core>
@@ -69,6 +70,14 @@ double PointResidual(const EllipticCylinder& cylinder, PoseResidual kind, const 
 // inverse makes the least squares the maximum-likelihood fit under that noise (the near band's
 // precise points are no longer swamped by the far band's grazing ones).
 double RangeNoiseScale(const EllipticCylinder& cylinder, const Eigen::Vector3d& p);
+
+// Derivatives of PointResidual(model, kind, p) with respect to the fit's 7 parameters about
+// `model` (see CylinderFitter): r0, k1, k2 (conic = r0⁻²·[[1+k1, k2], [k2, 1−k1]]), the tilts
+// t_y, t_z (rotation = Rz(t_z)·Ry(t_y)·model.rotation, at t = 0), the offset (y, z). These are
+// the analytic derivatives the solver uses (pose_fit.cc), exposed so that they can be checked.
+// All zero where the ray misses the model.
+std::array<double, 7> PointResidualJacobian(const EllipticCylinder& model, PoseResidual kind,
+                                            const Eigen::Vector3d& p);
 
 struct CylinderFitSummary {
   bool converged = false;

@@ -9,12 +9,11 @@
 
 namespace etde {
 
-// Appends every `point_skip`-th point of `frame` (indices 0, N_p, 2·N_p, ... of the row-major
-// buffer, §5) that is valid and whose SCS x lies in [x_min, x_max) to `out` (cleared first), in
-// index order. Never allocates: points beyond out.capacity() are counted as dropped.
-// (Measured alternative, not adopted because other parts' expectations use this index stride:
-// a 2-D pattern of every 4th row × every 2nd column reads a quarter of the frame's memory and
-// made the transform of a DRAM-cold 640×480 frame ~3× faster.)
+// Appends the points of `frame` that the point skipping N_p = `point_skip` selects (§5, the
+// shared pattern of point_skip.h: every a-th row × every b-th column of an organized frame, every
+// N_p-th point of an unorganized one), that are valid and whose SCS x lies in [x_min, x_max), to
+// `out` (cleared first), in row-major order. Never allocates: points beyond out.capacity() are
+// counted as dropped; MakePointSkipPattern(point_skip, frame).count() bounds what can pass.
 void TransformToScs(const Frame& frame, const PipePose& pose, int point_skip, double x_min,
                     double x_max, ScsCloud& out);
 

@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "etde/point_skip.h"
 #include "etde/pose_fit.h"
 
 namespace etde::bench {
@@ -51,11 +52,10 @@ PoseResult PclCylinderBaseline::Estimate(const Frame& frame) {
   s.cloud->clear();
   const float lo = static_cast<float>(s.params.bands.pose_near_m);
   const float hi = static_cast<float>(s.params.bands.pose_far_m);
-  const std::size_t skip = static_cast<std::size_t>(std::max(1, s.options.point_skip));
-  for (std::size_t i = 0; i < frame.size(); i += skip) {
-    const PointXYZI& p = frame.points[i];
+  // The core's skipping pattern (§5, point_skip.h), so both methods see the same points.
+  ForEachSkippedPoint(frame, s.options.point_skip, [&](const PointXYZI& p) {
     if (p.valid() && p.x >= lo && p.x < hi) s.cloud->push_back({p.x, p.y, p.z});
-  }
+  });
   result.num_sampled = static_cast<int>(s.cloud->size());
   if (s.cloud->size() < static_cast<std::size_t>(std::max(s.options.normal_neighbours, 20))) {
     result.status = PoseStatus::kTooFewPoints;

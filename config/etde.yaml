@@ -59,6 +59,21 @@ pose:
   # gravity nearer than this to the pipe axis leaves roll to the previous frame [0.1..89 deg]
   min_gravity_angle_deg: 1e+01
 
+# Feature-aware pose range before an elbow (PoseRangePolicy, not in the paper)
+pose_range:
+  # cut the pose range before a predicted elbow start, or hold the last trusted pose [true or false]
+  enabled: true
+  # kept between the cut pose range and the predicted elbow start S_E [0..2 m]
+  feature_margin_m: 0.1
+  # shortest pose range fitted; shorter and the last trusted pose is held [0.002..10 m]
+  min_span_m: 0.2
+  # longest odometer distance one pose is held [0..100 m]
+  max_hold_m: 1
+  # the ETDE band's near end follows a predicted elbow start nearer than etde_near_m [true or false]
+  follow_feature: true
+  # an elbow detected with its distance unknown is taken to start at etde_near_m [true or false]
+  assume_start_on_detection: true
+
 # Elbow / tee detection by concentric annuli (§4.2), Table 4
 detection:
   # δ_r (Table 4) [0.001..1 m]
@@ -70,7 +85,7 @@ detection:
   # annuli outside the wall [1..100]
   num_outer_annuli: 5
   # points that make an annulus occupied, counted at N_p = 1 (divided by N_p) [1..1000000]
-  min_points_per_annulus: 64
+  min_points_per_annulus: 48
   # occupied inner annuli for an elbow [1..100]
   min_inner_annuli: 2
   # occupied outer annuli for a tee [1..100]

@@ -5,6 +5,8 @@ add_library(etde_core
   src/band_sampling.cc
   src/pose_fit.cc
   src/pose_estimator.cc
+  src/pose_range_policy.cc
+  src/feature_aware_pose.cc
   src/scs_transform.cc
   src/annulus_detector.cc
   src/circle_fit.cc

@@ -8,13 +8,15 @@
 namespace etde {
 
 ElbowDirectionEstimator::ElbowDirectionEstimator(const Params& p)
-    : x_near_(p.bands.etde_near_m),
+    // Down to the pose range's near end: the ETDE band may follow an elbow that near
+    // (PoseRangeParams::follow_feature); the band edges stay on the same δ_xE grid.
+    : x_near_(std::min(p.bands.pose_near_m, p.bands.etde_near_m)),
       band_width_(p.elbow.xband_width_m),
       margin_(p.detection.wall_margin_m),
       min_points_(p.elbow.min_points_per_band),
       feature_(p.elbow.direction_feature),
       bands_(static_cast<std::size_t>(
-          std::max(1.0, std::ceil((p.bands.etde_far_m - p.bands.etde_near_m) / band_width_)))) {}
+          std::max(1.0, std::ceil((p.bands.etde_far_m - x_near_) / band_width_)))) {}
 
 bool ElbowDirectionEstimator::CircleCentre(const Band& b, double& cy, double& cz) {
   // Kåsa: minimise Σ(q + D y + E z + F)², q = y² + z², over (D, E, F), coordinates relative

@@ -41,6 +41,20 @@ void Visit(PoseParams& p, ParamVisitor& v) {
              "gravity nearer than this to the pipe axis leaves roll to the previous frame");
 }
 
+void Visit(PoseRangeParams& p, ParamVisitor& v) {
+  v.Flag("enabled", p.enabled,
+         "cut the pose range before a predicted elbow start, or hold the last trusted pose");
+  v.Real("feature_margin_m", p.feature_margin_m, 0.0, 2.0, "m",
+         "kept between the cut pose range and the predicted elbow start S_E");
+  v.Real("min_span_m", p.min_span_m, 0.002, 10.0, "m",
+         "shortest pose range fitted; shorter and the last trusted pose is held");
+  v.Real("max_hold_m", p.max_hold_m, 0.0, 100.0, "m", "longest odometer distance one pose is held");
+  v.Flag("follow_feature", p.follow_feature,
+         "the ETDE band's near end follows a predicted elbow start nearer than etde_near_m");
+  v.Flag("assume_start_on_detection", p.assume_start_on_detection,
+         "an elbow detected with its distance unknown is taken to start at etde_near_m");
+}
+
 void Visit(DetectionParams& p, ParamVisitor& v) {
   v.Real("annulus_width_m", p.annulus_width_m, 0.001, 1.0, "m", "δ_r (Table 4)");
   v.Real("wall_margin_m", p.wall_margin_m, 0.0, 1.0, "m", "band around the wall that is pipe");
@@ -98,6 +112,7 @@ void VisitParams(Params& params, ParamVisitor& v) {
   VisitSection("bands", params.bands, v);
   v.Integer("point_skip", params.point_skip, 1, 1024, "N_p: process one point in N_p (§5)");
   VisitSection("pose", params.pose, v);
+  VisitSection("pose_range", params.pose_range, v);
   VisitSection("detection", params.detection, v);
   VisitSection("elbow", params.elbow, v);
   VisitSection("tee", params.tee, v);
@@ -111,6 +126,8 @@ std::string CheckParamsConsistency(const Params& p) {
     return "bands.etde_near_m must be less than bands.etde_far_m";
   if (2.0 * p.pose.band_thickness_m > b.pose_far_m - b.pose_near_m)
     return "pose.band_thickness_m: two bands must fit between bands.pose_near_m and pose_far_m";
+  if (2.0 * p.pose.band_thickness_m > p.pose_range.min_span_m)
+    return "pose_range.min_span_m: two pose.band_thickness_m bands must fit in it";
   if (!(p.pose.min_diameter_m < p.pose.max_diameter_m))
     return "pose.min_diameter_m must be less than pose.max_diameter_m";
   if (!(p.camera.min_range_m < p.camera.max_range_m))

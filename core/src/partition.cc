@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "etde/point_skip.h"
 #include "etde/scs_transform.h"
 #include "etde/wall_model.h"
 
@@ -10,17 +11,20 @@ namespace etde {
 EtdePartitioner::EtdePartitioner(const Params& params) : params_(params) {}
 
 void EtdePartitioner::ReserveWorkItems(ElbowWorkItem& elbow, TeeWorkItem& tee) const {
-  // At most one point in N_p of a full frame survives the skipping (§5).
-  const std::size_t pixels = static_cast<std::size_t>(params_.camera.width) *
-                             static_cast<std::size_t>(params_.camera.height);
+  // At most the points the skipping selects from a full frame survive it (§5, point_skip.h).
   const std::size_t capacity =
-      pixels / static_cast<std::size_t>(std::max(1, params_.point_skip)) + 1;
+      MakePointSkipPattern(params_.point_skip, params_.camera.width, params_.camera.height).count();
   elbow.points.Reserve(capacity);
   tee.points.Reserve(capacity);
 }
 
 void EtdePartitioner::Partition(const Frame& frame, const PoseResult& pose, ElbowWorkItem& elbow,
                                 TeeWorkItem& tee) const {
+  Partition(frame, pose, params_.bands.etde_near_m, elbow, tee);
+}
+
+void EtdePartitioner::Partition(const Frame& frame, const PoseResult& pose, double etde_near_m,
+                                ElbowWorkItem& elbow, TeeWorkItem& tee) const {
   WorkItemHeader header;
   header.frame_index = frame.meta.index;
   header.stamp_ns = frame.meta.stamp_ns;
@@ -35,8 +39,8 @@ void EtdePartitioner::Partition(const Frame& frame, const PoseResult& pose, Elbo
 
   // The elbow path gets every skipped point of the ETDE band (its direction needs whole rings);
   // the tee path only the outer outliers (§4.2: a tee makes no inner outliers).
-  TransformToScs(frame, pose.pose, params_.point_skip, params_.bands.etde_near_m,
-                 params_.bands.etde_far_m, elbow.points);
+  TransformToScs(frame, pose.pose, params_.point_skip, etde_near_m, params_.bands.etde_far_m,
+                 elbow.points);
   const EllipticWall wall(header.pipe);
   const double margin = params_.detection.wall_margin_m;
   for (const ScsPoint& p : elbow.points)

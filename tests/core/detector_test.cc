@@ -56,7 +56,10 @@ ScsCloud AnnulusCloud(const DetectionParams& d, double r, int sign,
 }
 
 TEST(AnnulusDetector, DecisionsAtTheThresholds) {
-  DetectionParams d;  // 64 points at N_p = 1 → 8 at N_p = 8; 2 annuli needed
+  DetectionParams d;
+  d.min_points_per_annulus = 64;  // 64 points at N_p = 1 → 8 at N_p = 8
+  d.min_inner_annuli = 2;
+  d.min_outer_annuli = 2;
   const int np = 8;
   const double r = 0.24;
   const EllipticWall wall(test::CircularSection(r));

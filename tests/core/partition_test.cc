@@ -39,7 +39,8 @@ TEST(EtdePartitioner, SplitsTheBandIntoAllPointsAndOuterOutliers) {
   ElbowWorkItem elbow;
   TeeWorkItem tee;
   partitioner.ReserveWorkItems(elbow, tee);
-  EXPECT_EQ(elbow.points.capacity(), 640u * 480u / 8u + 1u);
+  // N_p = 8 selects every 4th row × every 2nd column (point_skip.h): 120 × 320 points at most.
+  EXPECT_EQ(elbow.points.capacity(), (480u / 4u) * (640u / 2u));
   partitioner.Partition(frame, result, elbow, tee);
 
   EXPECT_TRUE(elbow.header.pose_ok);
@@ -48,10 +49,12 @@ TEST(EtdePartitioner, SplitsTheBandIntoAllPointsAndOuterOutliers) {
   EXPECT_DOUBLE_EQ(tee.header.odometer_m, 17.5);
   EXPECT_DOUBLE_EQ(elbow.header.pipe.d_max, pose.d_max);
 
-  // Independent expectation: transform every 8th pixel with the pose by hand.
+  // Independent expectation: transform the pixels of every 4th row and 2nd column (N_p = 8,
+  // point_skip.h) with the pose by hand.
   const Eigen::Matrix3d rot = pose.Rotation();
   std::size_t expected_band = 0, expected_outer = 0;
-  for (std::size_t i = 0; i < frame.size(); i += 8) {
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    if ((i / frame.width) % 4 != 0 || (i % frame.width) % 2 != 0) continue;
     const PointXYZI& c = frame.points[i];
     if (!c.valid()) continue;
     const Eigen::Vector3d s = rot * Eigen::Vector3d(c.x, c.y, c.z) + pose.Translation();
@@ -68,6 +71,34 @@ TEST(EtdePartitioner, SplitsTheBandIntoAllPointsAndOuterOutliers) {
   }
   for (const ScsPoint& s : tee.points)
     EXPECT_GT(std::hypot(s.y, s.z), g.main_radius + p.detection.wall_margin_m - 1e-6);
+}
+
+TEST(EtdePartitioner, BandNearEndFollowsTheGivenValue) {
+  // The band that follows an elbow (PoseRangeDecision::etde_near_m): [0.8, 2.0) instead of
+  // [1.2, 2.0); on plain pipe the extra 0.4 m holds points, and nothing nearer than 0.8 m passes.
+  test::ElbowGeometry g;
+  g.start_x = 30.0;
+  Params p;
+  Frame frame;
+  test::RenderScene(test::MakeElbowScene(g), p.camera, test::AxisPose(g.pipe_radius), frame);
+  PoseResult result;
+  result.status = PoseStatus::kOk;
+  result.pose = test::AxisPose(g.pipe_radius);
+  EtdePartitioner partitioner(p);
+  ElbowWorkItem configured, followed;
+  TeeWorkItem tee;
+  partitioner.ReserveWorkItems(configured, tee);
+  partitioner.ReserveWorkItems(followed, tee);
+  partitioner.Partition(frame, result, configured, tee);
+  partitioner.Partition(frame, result, 0.8, followed, tee);
+  std::size_t in_configured = 0;
+  for (const ScsPoint& s : followed.points) {
+    EXPECT_GE(s.x, 0.8);
+    EXPECT_LT(s.x, p.bands.etde_far_m);
+    in_configured += s.x >= p.bands.etde_near_m;
+  }
+  EXPECT_EQ(in_configured, configured.points.size());
+  EXPECT_GT(followed.points.size(), configured.points.size() + 100u);
 }
 
 TEST(EtdePartitioner, UntrustedPoseGivesEmptyItemsMarkedInTheHeader) {

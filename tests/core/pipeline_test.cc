@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "support/alloc_counter.h"
 #include "support/feature_clouds.h"
@@ -74,6 +75,85 @@ TEST(EtdePipeline, ClassifiesAndEstimatesClosedFormFeatures) {
   EXPECT_NEAR(*te.tee->distance, t.start_x, 0.03);
 }
 
+// The camera pose of RenderFrame, at an explicit odometer reading.
+Frame RenderAt(const test::TubeScene& scene, double r, const Params& p, std::uint64_t index,
+               double odometer) {
+  Frame frame = RenderFrame(scene, r, p, index);
+  frame.meta.odometer_m = odometer;
+  return frame;
+}
+
+// Angle between the fitted and the true pipe axis, in the camera frame, degrees.
+double AxisTiltDeg(const PipePose& fitted, const PipePose& truth) {
+  const Eigen::Vector3d a = fitted.Rotation().transpose() * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d b = truth.Rotation().transpose() * Eigen::Vector3d::UnitX();
+  return RadToDeg(std::acos(std::min(1.0, a.dot(b))));
+}
+
+TEST(EtdePipeline, ElbowInsideTheConfiguredPoseRangeNoLongerTiltsThePose) {
+  // The camera approaches an elbow (θ_E 40°): S_E at 1.3 m (outside the pose range 0.5–1.2 m),
+  // then 0.35 m farther on at 0.95 m (inside it), then at 0.6 m (too little straight pipe left).
+  Params p;  // defaults: pose_range enabled, margin 0.1 m, min_span 0.2 m
+  Params paper = p;
+  paper.pose_range.enabled = false;
+  EtdePipeline aware(p), fixed(paper);
+  PipePose truth = test::AxisPose(0.2421);
+  truth.roll = DegToRad(30.0);
+  truth.pitch = DegToRad(1.0);
+  truth.yaw = DegToRad(-1.0);
+  truth.dy = 0.01;
+  truth.dz = -0.01;
+  auto elbow_at = [&](double start_x, std::uint64_t index, double odometer) {
+    test::ElbowGeometry g;
+    g.start_x = start_x;
+    g.theta = DegToRad(40.0);
+    return RenderAt(test::MakeElbowScene(g), g.pipe_radius, p, index, odometer);
+  };
+
+  const Frame far = elbow_at(1.3, 1, 0.0);
+  const FrameReport& a1 = aware.Process(far);
+  fixed.Process(far);
+  ASSERT_EQ(a1.pipe_type, PipeType::kElbow);
+  ASSERT_TRUE(a1.elbow->distance);
+  EXPECT_NEAR(*a1.elbow->distance, 1.3, 0.03);
+  EXPECT_EQ(aware.pose_range().action, PoseRangeAction::kFitConfigured);
+
+  const Frame inside = elbow_at(0.95, 2, 0.35);
+  const FrameReport a2 = aware.Process(inside);
+  const FrameReport f2 = fixed.Process(inside);
+  // Predicted S_E ≈ 0.95 m: the range is cut to end ≈ 0.85 m, before the elbow.
+  EXPECT_EQ(aware.pose_range().action, PoseRangeAction::kFitCut);
+  EXPECT_NEAR(aware.pose_range().range.far_m, 0.85, 0.03);
+  ASSERT_TRUE(a2.pose.ok() && f2.pose.ok());
+  EXPECT_FALSE(a2.pose_held);
+  // Noise-free straight pipe in the cut range: the fit is the true pose (as on plain pipe).
+  EXPECT_LT(AxisTiltDeg(a2.pose.pose, truth), 0.05);
+  EXPECT_NEAR(a2.pose.pose.dy, truth.dy, 0.001);
+  EXPECT_NEAR(a2.pose.pose.dz, truth.dz, 0.001);
+  // The paper's fixed range fits 0.25 m of the bend as straight pipe and is tilted by it.
+  EXPECT_GT(AxisTiltDeg(f2.pose.pose, truth), 0.3);
+  ASSERT_EQ(a2.pipe_type, PipeType::kElbow);
+  ASSERT_TRUE(a2.elbow->theta && a2.elbow->distance && a2.elbow->radius);
+  EXPECT_LT(std::abs(AngleDiffDeg(*a2.elbow->theta, DegToRad(40.0))), 0.5);
+  EXPECT_NEAR(*a2.elbow->distance, 0.95, 0.01);
+  EXPECT_NEAR(*a2.elbow->radius, 0.762, 0.01 * 0.762);
+
+  // S_E at 0.6 m: hold the last trusted pose; the ETDE band follows the elbow (T_E at
+  // S_E + 0.654 m = 1.25 m would be at the band's edge), so R_E and Δx_E stay known.
+  const FrameReport a3 = aware.Process(elbow_at(0.6, 3, 0.7));
+  EXPECT_EQ(aware.pose_range().action, PoseRangeAction::kHold);
+  EXPECT_TRUE(a3.pose_held);
+  ASSERT_TRUE(a3.pose.ok());
+  EXPECT_EQ(a3.pose.pose.pitch, a2.pose.pose.pitch);
+  EXPECT_EQ(a3.pose.pose.dy, a2.pose.pose.dy);
+  EXPECT_LT(aware.pose_range().etde_near_m, 0.6);
+  ASSERT_EQ(a3.pipe_type, PipeType::kElbow);
+  ASSERT_TRUE(a3.elbow->theta && a3.elbow->distance && a3.elbow->radius);
+  EXPECT_LT(std::abs(AngleDiffDeg(*a3.elbow->theta, DegToRad(40.0))), 0.5);
+  EXPECT_NEAR(*a3.elbow->distance, 0.6, 0.01);
+  EXPECT_NEAR(*a3.elbow->radius, 0.762, 0.01 * 0.762);
+}
+
 TEST(EtdePipeline, UntrustedPoseReportsStraightWithNothingEstimated) {
   // A frame with no valid point: the pose fit fails, EDE/TDE get empty items marked untrusted.
   Params p;
@@ -93,31 +173,45 @@ TEST(EtdePipeline, UntrustedPoseReportsStraightWithNothingEstimated) {
 }
 
 TEST(EtdePipeline, DeterministicAndAllocationFreeInSteadyState) {
+  // An elbow approached over 0.5 m (its start moving from 1.25 m into the pose range, so the pose
+  // range is configured, then cut, then held), then a tee; frame indices and odometer increase.
   Params p;
-  test::ElbowGeometry g;
-  g.start_x = 1.25;
+  std::vector<Frame> frames;
+  for (int k = 0; k < 6; ++k) {
+    test::ElbowGeometry g;
+    g.start_x = 1.25 - 0.1 * k;
+    frames.push_back(RenderAt(test::MakeElbowScene(g), g.pipe_radius, p, k, 0.1 * k));
+  }
   test::TeeGeometry t;
   t.start_x = 1.35;
-  const Frame frames[] = {RenderFrame(test::MakeElbowScene(g), g.pipe_radius, p, 1),
-                          RenderFrame(test::MakeTeeScene(t), t.main_radius, p, 2)};
-  EtdePipeline a(p), b(p);
-  for (int warm = 0; warm < 2; ++warm)
-    for (const Frame& f : frames) a.Process(f);
+  frames.push_back(RenderAt(test::MakeTeeScene(t), t.main_radius, p, 6, 20.0));
+  EtdePipeline a(p), b(p);  // two pipelines fed the same sequence
   std::uint64_t allocations = 0;
-  for (int round = 0; round < 3; ++round) {
-    for (const Frame& f : frames) {
+  int held = 0, cut = 0;
+  for (int round = 0; round < 2; ++round) {
+    for (Frame& f : frames) {
+      f.meta.index += round * frames.size();  // the second round continues the stream
+      f.meta.odometer_m += round * 100.0;
       test::ScopedAllocationCount count;
       const FrameReport& ra = a.Process(f);
-      allocations += count.count();
-      const FrameReport rb = b.Process(f);  // a fresh pipeline on the same frames
+      if (round > 0) allocations += count.count();  // steady state: after the first round
+      const FrameReport rb = b.Process(f);
+      held += ra.pose_held;
+      cut += a.pose_range().action == PoseRangeAction::kFitCut;
+      EXPECT_EQ(a.pose_range().action, b.pose_range().action);
+      EXPECT_EQ(ra.pose_held, rb.pose_held);
+      EXPECT_EQ(ra.pose.pose.pitch, rb.pose.pose.pitch);
       EXPECT_EQ(ra.pipe_type, rb.pipe_type);
       ASSERT_TRUE(ra.elbow && rb.elbow && ra.tee && rb.tee);
       EXPECT_EQ(ra.elbow->theta, rb.elbow->theta);
       EXPECT_EQ(ra.elbow->radius, rb.elbow->radius);
+      EXPECT_EQ(ra.elbow->distance, rb.elbow->distance);
       EXPECT_EQ(ra.tee->radius, rb.tee->radius);
       EXPECT_EQ(ra.tee->distance, rb.tee->distance);
     }
   }
+  EXPECT_GT(held, 0);
+  EXPECT_GT(cut, 0);
   EXPECT_EQ(allocations, 0u);
 }
 

@@ -45,6 +45,9 @@ struct FrameReport {
   double odometer_m = 0.0;
   PipeType pipe_type = PipeType::kStraight;
   PoseResult pose;
+  // The pose is not this frame's fit but the last trusted one, held while an elbow ahead leaves
+  // too little straight pipe for the fit (PoseRangePolicy). Not part of the offline JSON.
+  bool pose_held = false;
   std::optional<ElbowEstimate> elbow;  // set when the elbow path's result for this frame exists
   std::optional<TeeEstimate> tee;      // set when the tee path's result for this frame exists
   bool degraded = false;               // a path's result is missing (e.g. EDE not running)

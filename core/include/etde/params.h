@@ -60,6 +60,43 @@ struct PoseParams {
   double min_gravity_angle = DegToRad(10.0);
 };
 
+// Feature-aware pose range (PoseRangePolicy, pose_range_policy.h). Once an elbow's start S_E is
+// predicted inside the pose range, its curved wall tilts the §4.1 fit (measured 1–3° and 13–29 mm
+// at Δx_E 0.9–1.05 m, up to 18° nearer). The far end is cut to the predicted S_E − margin while
+// the range keeps min_span_m; below that the last trusted pose is held (the camera is assumed to
+// keep its attitude in the pipe) for at most max_hold_m of odometer. Tees are not tracked: the
+// fit's outlier rejection already removes a branch opening (measured tilt ≤ 0.11° up to O_T).
+struct PoseRangeParams {
+  bool enabled = true;  // false: the paper's fixed bands.pose_near_m..pose_far_m
+  // Kept between the cut pose range and the predicted S_E: the Δx_E scatter before the cut
+  // (p95 ≈ 0.1 m) and the camera pitch moving X_C of the band's wall points (r·sin 1° ≈ 4 mm).
+  double feature_margin_m = 0.1;
+  // Shortest range fitted: two δ_B = 0.05 m bands with 0.1 m between them. Measured on 30 m of
+  // straight pipe (default noise): tilt p95 0.14° / offset p95 1.4 mm at 0.2 m, 0.36° / 3.4 mm
+  // at 0.1 m, 0.08° / 0.8 mm at 0.7 m; a pose held over 0.1 m of the simulator's wobble drifts
+  // up to 0.19°, so below 0.2 m holding is the better estimate.
+  double min_span_m = 0.2;
+  // Longest odometer distance a pose is held (then the configured range is fitted again). The
+  // simulator's wobble (pitch ±0.5° per 1.7 m, yaw ±0.5° per 2.3 m, lens ±5 mm) changes the
+  // attitude by at most ≈1° over 1 m; 1 m covers a hold from S_E − (pose_near + min_span +
+  // margin) = 0.8 m down to S_E − margin.
+  double max_hold_m = 1.0;
+  // While an elbow is predicted nearer than bands.etde_near_m, the ETDE band's near end follows
+  // it down to S_E − margin (not below pose_near_m): near S_E the evidence EDE needs lies nearer
+  // than 1.2 m (the tangent point T_E at S_E + sqrt(r² + 2 R_E r), 0.65 m for a 1.5D bend; the
+  // following straight's wall at S_E + R_E + r for a 90° bend, 0.73 m for 1D). Only elbow points
+  // and (S_E − margin..S_E) straight wall enter the band that way.
+  bool follow_feature = true;
+  // An elbow detected while its Δx_E is unknown (the tangent point T_E = S_E + sqrt(r² + 2 R_E r)
+  // lies beyond etde_far_m: 1.14 m past S_E for a 5D bend, so Δx_E is measured only from
+  // S_E < 0.87 m, when the configured pose range is already 0.3 m into the bend; measured: tilt
+  // 0.4° at Δx_E = 1.0 m, 4.9° at 0.6 m) is taken to start at etde_near_m until a measured Δx_E
+  // replaces it. The detection's inner outliers lie in the ETDE band, and every first detection
+  // in the default suite is at Δx_E ≥ 1.45 m, so the assumption errs early (a cut or hold of a
+  // still straight range), not late.
+  bool assume_start_on_detection = true;
+};
+
 // §4.2: concentric annuli in the SCS Y-Z plane.
 // Point counts scale with the point skipping N_p, so the annulus threshold is given as the count
 // at full resolution (N_p = 1); the detector uses ceil(min_points_per_annulus / N_p), at least 1.
@@ -72,7 +109,12 @@ struct DetectionParams {
   double wall_margin_m = 0.02;      // band around the wall that counts as on-pipe (depth noise)
   int num_inner_annuli = 5;         // annuli inside the wall, r - margin - k δ_r
   int num_outer_annuli = 5;         // annuli outside the wall, r + margin + k δ_r
-  int min_points_per_annulus = 64;  // at N_p = 1: an annulus is occupied at ≥ this count / N_p
+  // At N_p = 1: an annulus is occupied at ≥ this count / N_p. Not in Table 4. Measured on the
+  // simulator's straight-pipe suites (straight_km, noise ×3, multipath, rope, robustness): the
+  // first false detections appear at 8 and none at 16, so 48 keeps a 3× margin over the
+  // highest clean value tried while a reducing tee (r_B = 0.6 r) is seen ≥ 1.4 m ahead (at 64
+  // it was 1.33 m: fewer outer outliers through its smaller opening).
+  int min_points_per_annulus = 48;
   int min_inner_annuli = 2;         // elbow when at least this many inner annuli are occupied
   int min_outer_annuli = 2;         // tee when at least this many outer annuli are occupied
 };
@@ -121,6 +163,7 @@ struct Params {
   BandParams bands;
   int point_skip = 8;  // N_p, §5: one point in every N_p is processed
   PoseParams pose;
+  PoseRangeParams pose_range;
   DetectionParams detection;
   ElbowParams elbow;
   TeeParams tee;

@@ -14,9 +14,15 @@ class EtdePartitioner {
   explicit EtdePartitioner(const Params& params);
   // Reserve the capacity of work items that will be filled by Partition (call once).
   void ReserveWorkItems(ElbowWorkItem& elbow, TeeWorkItem& tee) const;
-  // Fills both work items from `frame` under trusted `pose`. Allocation-free.
+  // Fills both work items from `frame` under trusted `pose`, from the configured ETDE band
+  // (bands.etde_near_m..etde_far_m). Allocation-free.
   void Partition(const Frame& frame, const PoseResult& pose, ElbowWorkItem& elbow,
                  TeeWorkItem& tee) const;
+  // The same with the band's near end at `etde_near_m` instead (PoseRangeDecision::etde_near_m:
+  // nearer while an elbow ahead is predicted nearer than etde_near_m; EDE's bands cover X down to
+  // min(pose_near_m, etde_near_m)).
+  void Partition(const Frame& frame, const PoseResult& pose, double etde_near_m,
+                 ElbowWorkItem& elbow, TeeWorkItem& tee) const;
 
  private:
   Params params_;

@@ -36,14 +36,17 @@ class StageClock {
     partitioner_.ReserveWorkItems(elbow_item_, tee_item_);
   }
 
-  void Time(const Frame& frame, StageTimes& times) {
+  // `decision`: the EtdePipeline's pose range for this frame, so the pose stage fits the same
+  // range (a held pose costs no fit: the pose time is then 0).
+  void Time(const Frame& frame, const PoseRangeDecision& decision, const PoseResult& report_pose,
+            StageTimes& times) {
     const auto t0 = Clock::now();
-    const PoseResult& pose = pose_.Estimate(frame);
+    const PoseResult& pose = decision.hold() ? report_pose : pose_.Estimate(frame, decision.range);
     const auto t1 = Clock::now();
     times.pose_ms = Ms(t1 - t0);
     // Like EtdePipeline::Process, every stage runs on every frame (an untrusted pose gives
     // empty work items).
-    partitioner_.Partition(frame, pose, elbow_item_, tee_item_);
+    partitioner_.Partition(frame, pose, decision.etde_near_m, elbow_item_, tee_item_);
     const auto t2 = Clock::now();
     elbow_.Process(elbow_item_);
     const auto t3 = Clock::now();
@@ -175,7 +178,7 @@ RunRecord RunCase(const EvalCase& eval_case, std::uint64_t seed, const Params& b
     const auto t1 = Clock::now();
     FrameRecord record = MakeRecord(truth, report);
     record.times.total_ms = Ms(t1 - t0);
-    stages.Time(frame, record.times);
+    stages.Time(frame, pipeline.pose_range(), report.pose, record.times);
     run.frames.push_back(record);
     if (options.on_progress && (t1 - last_progress > std::chrono::milliseconds(250))) {
       last_progress = t1;

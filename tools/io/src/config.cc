@@ -116,6 +116,8 @@ class YamlDumper : public ParamVisitor {
     if (name == "detection") return "Elbow / tee detection by concentric annuli (§4.2), Table 4";
     if (name == "elbow") return "Elbow estimation (§4.3), Table 4";
     if (name == "tee") return "T-junction estimation (§4.4), Table 4";
+    if (name == "pose_range")
+      return "Feature-aware pose range before an elbow (PoseRangePolicy, not in the paper)";
     return {};
   }
   static std::string Allowed(double min, double max, std::string_view unit) {

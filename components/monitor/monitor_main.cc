@@ -233,9 +233,10 @@ void DrawScreen(const std::optional<etde::FrameReport>& last, double latency_ms,
                 r.degraded ? "   [DEGRADED]" : "");
     const etde::PipePose& p = r.pose.pose;
     if (r.pose.ok()) {
-      std::printf("pose: D %.3f/%.3f m  roll %.1f°  pitch %.2f°  yaw %.2f°  dy %.3f  dz %.3f m\n",
+      std::printf("pose: D %.3f/%.3f m  roll %.1f°  pitch %.2f°  yaw %.2f°  dy %.3f  dz %.3f m%s\n",
                   p.d_max, p.d_min, etde::RadToDeg(p.roll), etde::RadToDeg(p.pitch),
-                  etde::RadToDeg(p.yaw), p.dy, p.dz);
+                  etde::RadToDeg(p.yaw), p.dy, p.dz,
+                  r.pose_held ? "  (held before the elbow)" : "");
     } else {
       std::printf("pose: not trusted (%s)\n", std::string(etde::ToString(r.pose.status)).c_str());
     }
@@ -311,6 +312,7 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
       if (reports_file.is_open()) {
         Json j = etde::offline::ReportToJson(r);
         j["degraded"] = r.degraded;
+        j["pose_held"] = r.pose_held;
         reports_file << j.dump() << '\n';
       }
       if (r.pipe_type != last_type) {

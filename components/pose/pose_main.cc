@@ -17,9 +17,9 @@
 #include "etde/dds/reader_waitset.h"
 #include "etde/dds/report_assembler.h"
 #include "etde/dds/signals.h"
+#include "etde/feature_aware_pose.h"
 #include "etde/io/errors.h"
 #include "etde/partition.h"
-#include "etde/pose_estimator.h"
 
 namespace {
 
@@ -29,10 +29,12 @@ struct Writers {
   dds_entity_t pose, elbow_work, tee_work, report;
 };
 
-// Publishes every report that is complete or expired, in frame order.
+// Publishes every report that is complete or expired, in frame order, and feeds each to the
+// pose step's range policy (which needs every fused report, in frame order, like EtdePipeline).
 void PublishReady(ReportAssembler& assembler, const Writers& writers, HealthReporter& health,
-                  etde_msg_FrameReport& msg) {
+                  etde::FeatureAwarePoseEstimator& pose_estimator, etde_msg_FrameReport& msg) {
   while (auto ready = assembler.Pop()) {
+    pose_estimator.Observe(ready->report);
     ReportToWire(ready->report, msg);
     msg.has_stamp = ready->has_stamp;
     msg.publish_ns = ready->publish_ns;
@@ -87,7 +89,7 @@ int RunPose(const CommonOptions& options) {
   ReaderWaitSet waitset(participant.handle(), {frame_reader, elbow_reader, tee_reader});
 
   // Everything the loop touches is allocated here (core: no allocation per frame).
-  etde::PipePoseEstimator pose_estimator(params);
+  etde::FeatureAwarePoseEstimator pose_estimator(params);
   etde::EtdePartitioner partitioner(params);
   etde::ElbowWorkItem elbow_item;
   etde::TeeWorkItem tee_item;
@@ -111,7 +113,7 @@ int RunPose(const CommonOptions& options) {
   while (!StopRequested()) {
     waitset.Wait(DDS_MSECS(20));
     CollectResults(elbow_reader, tee_reader, assembler, health, elbow_msg, tee_msg);
-    PublishReady(assembler, writers, health, report_msg);
+    PublishReady(assembler, writers, health, pose_estimator, report_msg);
 
     while (TakeNext(frame_reader, &frame_msg, info)) {
       if (!info.valid_data) continue;
@@ -133,7 +135,13 @@ int RunPose(const CommonOptions& options) {
 
       const std::int64_t t0 = MonotonicNs();
       WireToFrame(frame_msg, frame);
-      const etde::PoseResult& pose = pose_estimator.Estimate(frame);  // §4.1
+      // Fig. 14: frame k-1's results are due now; whatever has not arrived is missing. They are
+      // fused and published before frame k's pose, whose range depends on the reports so far.
+      CollectResults(elbow_reader, tee_reader, assembler, health, elbow_msg, tee_msg);
+      assembler.ExpireBefore(frame.meta.index);
+      PublishReady(assembler, writers, health, pose_estimator, report_msg);
+
+      const etde::PoseResult& pose = pose_estimator.Estimate(frame);  // §4.1, feature-aware
       pose_msg.frame_index = frame.meta.index;
       pose_msg.stamp_ns = frame.meta.stamp_ns;
       pose_msg.odometer_m = frame.meta.odometer_m;
@@ -141,19 +149,16 @@ int RunPose(const CommonOptions& options) {
       Check(dds_write(writers.pose, &pose_msg), "publishing the pose");
       // Always partitioned and sent, as in EtdePipeline: under an untrusted pose the items are
       // empty and EDE/TDE answer "not detected", so both paths stay in lock-step.
-      partitioner.Partition(frame, pose, elbow_item, tee_item);  // §4.2, §5
-
-      // Fig. 14: frame k-1's results are due now; whatever has not arrived is missing.
-      CollectResults(elbow_reader, tee_reader, assembler, health, elbow_msg, tee_msg);
-      assembler.ExpireBefore(frame.meta.index);
-      PublishReady(assembler, writers, health, report_msg);
+      partitioner.Partition(frame, pose, pose_estimator.decision().etde_near_m, elbow_item,
+                            tee_item);  // §4.2, §5
 
       WorkItemToWire(elbow_item.header, elbow_item.points, frame_msg.publish_ns,
                      elbow_work_msg.header, elbow_work_msg.xyzi);
       WorkItemToWire(tee_item.header, tee_item.points, frame_msg.publish_ns, tee_work_msg.header,
                      tee_work_msg.xyzi);
       const std::int64_t t1 = MonotonicNs();
-      assembler.Open(frame.meta, pose, /*work_sent=*/true, frame_msg.publish_ns, t1);
+      assembler.Open(frame.meta, pose, pose_estimator.held(), /*work_sent=*/true,
+                     frame_msg.publish_ns, t1);
       Check(dds_write(writers.elbow_work, &elbow_work_msg), "sending the elbow work item");
       Check(dds_write(writers.tee_work, &tee_work_msg), "sending the tee work item");
       health.RecordProcessing(static_cast<double>(t1 - t0) * 1e-9);
@@ -161,7 +166,7 @@ int RunPose(const CommonOptions& options) {
 
     // No next frame (camera stopped or stalled): give results two frame periods at most.
     assembler.ExpireOpenedBefore(MonotonicNs() - give_up_ns);
-    PublishReady(assembler, writers, health, report_msg);
+    PublishReady(assembler, writers, health, pose_estimator, report_msg);
     health.Poll();
   }
 

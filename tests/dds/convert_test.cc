@@ -116,6 +116,7 @@ TEST(Convert, ReportRoundTrip) {
   t.radius = 0.24;
   r.tee = t;  // elbow path missing
   r.degraded = true;
+  r.pose_held = true;
   etde_msg_FrameReport msg{};
   ReportToWire(r, msg);
   const FrameReport back = ReportFromWire(msg);
@@ -124,6 +125,7 @@ TEST(Convert, ReportRoundTrip) {
   ASSERT_TRUE(back.tee.has_value());
   EXPECT_EQ(back.tee->radius, 0.24);
   EXPECT_TRUE(back.degraded);
+  EXPECT_TRUE(back.pose_held);
   EXPECT_EQ(back.pose.pose.d_max, 0.4842);
   EXPECT_EQ(back.pose.pose.yaw, -0.01);
 }

@@ -196,6 +196,7 @@ void ReportToWire(const FrameReport& r, etde_msg_FrameReport& msg) {
   msg.odometer_m = r.odometer_m;
   msg.pipe_type = static_cast<etde_msg_PipeType>(r.pipe_type);
   PoseToWire(r.pose, msg.pose);
+  msg.pose_held = r.pose_held;
   msg.elbow_present = r.elbow.has_value();
   msg.elbow = {};
   if (r.elbow) ElbowToWire(*r.elbow, msg.elbow);
@@ -212,6 +213,7 @@ FrameReport ReportFromWire(const etde_msg_FrameReport& msg) {
   r.odometer_m = msg.odometer_m;
   r.pipe_type = static_cast<PipeType>(msg.pipe_type);
   r.pose = PoseFromWire(msg.pose);
+  r.pose_held = msg.pose_held;
   if (msg.elbow_present) r.elbow = ElbowFromWire(msg.elbow);
   if (msg.tee_present) r.tee = TeeFromWire(msg.tee);
   r.degraded = msg.degraded;

@@ -2,8 +2,8 @@
 
 namespace etde::dds {
 
-void ReportAssembler::Open(const FrameMeta& meta, const PoseResult& pose, bool work_sent,
-                           std::int64_t publish_ns, std::int64_t now_mono_ns) {
+void ReportAssembler::Open(const FrameMeta& meta, const PoseResult& pose, bool pose_held,
+                           bool work_sent, std::int64_t publish_ns, std::int64_t now_mono_ns) {
   // ExpireBefore and Pop run before every Open, so few reports are ever open; a full ring means
   // Pop is not being called: drop the oldest rather than overwrite a newer one.
   if (count_ == kSlots) {
@@ -17,6 +17,7 @@ void ReportAssembler::Open(const FrameMeta& meta, const PoseResult& pose, bool w
   r.stamp_ns = meta.stamp_ns;
   r.odometer_m = meta.odometer_m;
   r.pose = pose;
+  r.pose_held = pose_held;
   s.ready.publish_ns = publish_ns;
   s.ready.has_stamp = meta.has_stamp;
   s.need_results = work_sent;

@@ -29,8 +29,9 @@ class ReportAssembler {
 
   // Opens frame `meta.index`'s report. `work_sent`: the work items went out (the pose was
   // trusted); otherwise the report needs no results (EtdePipeline does not run EDE/TDE either).
-  void Open(const FrameMeta& meta, const PoseResult& pose, bool work_sent, std::int64_t publish_ns,
-            std::int64_t now_mono_ns);
+  // `pose_held`: the pose is the held one (FeatureAwarePoseEstimator::held()).
+  void Open(const FrameMeta& meta, const PoseResult& pose, bool pose_held, bool work_sent,
+            std::int64_t publish_ns, std::int64_t now_mono_ns);
   // Returns false when no open report waits for it (late or unknown frame).
   bool AddElbow(const ElbowEstimate& e);
   bool AddTee(const TeeEstimate& e);

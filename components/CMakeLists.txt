@@ -11,6 +11,8 @@ add_library(etde_dds
   common/src/reader_waitset.cc
   common/src/report_assembler.cc
   common/src/loopback_config.cc
+  common/src/writer_stats.cc
+  common/src/scheduling.cc
 )
 target_include_directories(etde_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
 target_link_libraries(etde_dds PUBLIC etde_idl CycloneDDS::ddsc etde_core etde_io

@@ -32,6 +32,12 @@
       </Peers>
       <LeaseDuration>2s</LeaseDuration>
     </Discovery>
+    <!-- No Threads/Scheduling here: Cyclone's threads inherit etde@.service's SCHED_FIFO 20
+         (CPUSchedulingPolicy), which covers the application threads too (the camera's
+         dds_write sends the fragments itself). On loopback the NACK/heartbeat and WHC defaults
+         measured 0 retransmits and 0 throttles (cyclonedds-loopback.xml); across a real wire
+         lost fragments are possible: check the camera's "frame writer: rexmit_bytes" line
+         before tuning Internal/NackDelay (default 100 ms) or HeartbeatInterval. -->
     <Internal>
       <SocketReceiveBufferSize min="32MiB"/>
     </Internal>

@@ -17,6 +17,11 @@ if (($(cat /proc/sys/net/core/rmem_max) < 33554432)); then
   sysctl -q -w net.core.rmem_max=67108864 || {
     echo "etde-pig: net.core.rmem_max < 32 MiB and not raisable: run as root" >&2; exit 2; }
 fi
+# SCHED_FIFO priority for every component (ETDE_RT_PRIO, default 20; 0 = ordinary scheduling):
+# see deploy/README.md, "Latency on a busy machine".
+RT_PRIO="${ETDE_RT_PRIO:-20}"
+RT=()
+[[ "$RT_PRIO" != 0 ]] && RT=(chrt -f "$RT_PRIO")
 set -m
 PIDS=()
 trap 'for p in "${PIDS[@]}"; do kill -TERM -- -"$p" 2>/dev/null || true; done; wait' EXIT
@@ -24,7 +29,7 @@ trap 'exit 0' INT TERM
 for c in "${COMPONENTS[@]}"; do
   args=()
   [[ "$c" == camera ]] && args=("${CAMERA_ARGS[@]}")
-  "$BIN/etde-$c" "${args[@]}" &
+  "${RT[@]}" "$BIN/etde-$c" "${args[@]}" &
   PIDS+=($!)
 done
 wait -n  # the first one to exit ends the board's run

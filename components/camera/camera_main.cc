@@ -17,7 +17,9 @@
 #include "etde/dds/options.h"
 #include "etde/dds/participant.h"
 #include "etde/dds/qos.h"
+#include "etde/dds/scheduling.h"
 #include "etde/dds/signals.h"
+#include "etde/dds/writer_stats.h"
 #include "etde/io/errors.h"
 #include "etde/io/recording.h"
 #include "etde/sim/ground_truth_json.h"
@@ -134,6 +136,59 @@ class RecordingSource : public FrameSource {
   double rate_;
 };
 
+// One dds_write of a frame: wall time, and of it on a CPU, waiting for a CPU, blocked.
+struct WriteProbe {
+  std::uint64_t n = 0;
+  double wall_ms = 0, cpu_ms = -1, wait_ms = -1;
+  long voluntary = 0, involuntary = 0, faults = 0;
+  static WriteProbe Between(std::uint64_t n, std::int64_t w0, std::int64_t w1, const ThreadTimes& a,
+                            const ThreadTimes& b) {
+    WriteProbe p;
+    p.n = n;
+    p.wall_ms = static_cast<double>(w1 - w0) * 1e-6;
+    if (a.on_cpu_ns >= 0 && b.on_cpu_ns >= 0) {
+      p.cpu_ms = static_cast<double>(b.on_cpu_ns - a.on_cpu_ns) * 1e-6;
+      p.wait_ms = static_cast<double>(b.run_queue_ns - a.run_queue_ns) * 1e-6;
+    }
+    p.voluntary = b.voluntary_switches - a.voluntary_switches;
+    p.involuntary = b.involuntary_switches - a.involuntary_switches;
+    p.faults = (b.minor_faults - a.minor_faults) + (b.major_faults - a.major_faults);
+    return p;
+  }
+};
+
+// Prints p50/p99/max of the dds_write wall time and of its parts, and the five slowest writes
+// (etde-dds-bench parses the "dds_write ms" line).
+void SummarizeWrites(std::vector<WriteProbe>& writes) {
+  if (writes.empty()) return;
+  const auto pct = [&](auto field) {
+    std::vector<double> v;
+    v.reserve(writes.size());
+    for (const WriteProbe& w : writes) v.push_back(field(w));
+    std::sort(v.begin(), v.end());
+    char line[96];
+    std::snprintf(line, sizeof line, "p50=%.3f p99=%.3f max=%.3f", v[v.size() / 2],
+                  v[(v.size() * 99) / 100], v.back());
+    return std::string(line);
+  };
+  std::fprintf(stderr, "etde-camera: dds_write ms: %s n=%zu\n",
+               pct([](const WriteProbe& w) { return w.wall_ms; }).c_str(), writes.size());
+  std::fprintf(stderr, "etde-camera: dds_write on-CPU ms: %s\n",
+               pct([](const WriteProbe& w) { return w.cpu_ms; }).c_str());
+  std::fprintf(stderr, "etde-camera: dds_write waiting-for-CPU ms: %s\n",
+               pct([](const WriteProbe& w) { return w.wait_ms; }).c_str());
+  std::sort(writes.begin(), writes.end(),
+            [](const WriteProbe& a, const WriteProbe& b) { return a.wall_ms > b.wall_ms; });
+  for (std::size_t i = 0; i < std::min<std::size_t>(5, writes.size()); ++i) {
+    const WriteProbe& w = writes[i];
+    std::fprintf(stderr,
+                 "etde-camera: slow dds_write #%llu: %.2f ms = on-CPU %.2f + waiting %.2f + "
+                 "blocked %.2f (switches voluntary %ld involuntary %ld, page faults %ld)\n",
+                 static_cast<unsigned long long>(w.n), w.wall_ms, w.cpu_ms, w.wait_ms,
+                 w.wall_ms - w.cpu_ms - w.wait_ms, w.voluntary, w.involuntary, w.faults);
+  }
+}
+
 int RunCamera(const CommonOptions& common, const CameraOptions& o) {
   const etde::Params params = common.LoadParams();
   if (common.print_qos) {
@@ -181,6 +236,11 @@ int RunCamera(const CommonOptions& common, const CameraOptions& o) {
   const std::uint64_t total = o.count > 0 ? o.count : (cyclic ? UINT64_MAX : run_frames);
   InstallStopHandlers();
 
+  // The frame path's buffers (serialised samples kept until acknowledged, keep-last 2) come
+  // from this thread's heap: have it at working size before the first frame, and before
+  // discovery starts (the ~0.3 s it takes then delays nothing) (scheduling.h).
+  RetainFreedMemory();
+  PrefaultHeap(48u * 1024 * 1024);
   Participant participant(common.Domain(), FramePeriod(params));
   const dds_entity_t writer = participant.CreateWriter(Topic::kFrame);
   HealthReporter health(participant, "camera");
@@ -202,6 +262,9 @@ int RunCamera(const CommonOptions& common, const CameraOptions& o) {
   const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
   const std::int64_t start_ns = MonotonicNs();
   std::uint64_t published = 0;
+  // How long each dds_write took and where that time went (exit summary).
+  std::vector<WriteProbe> writes;
+  writes.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(total, 1u << 20)));
   for (std::uint64_t n = 0; n < total && !StopRequested(); ++n) {
     const std::uint64_t i = n % run_frames;
     const std::int64_t due = start_ns + static_cast<std::int64_t>(n) * period_ns;
@@ -224,8 +287,16 @@ int RunCamera(const CommonOptions& common, const CameraOptions& o) {
     // Frame indices keep increasing across loops of the simulator; a recording's own indices
     // restart on a loop (ETDE resets its warm start on a backward jump).
     if (!o.scenario.empty() || o.preload > 0) frame->meta.index = n;
+    // publish_ns is taken right before dds_write: camera->X latencies include serialisation,
+    // any WHC throttling and the hand-over to the network, but not the render/copy above.
+    const ThreadTimes before = ReadThreadTimes();
     FrameToWire(*frame, sensor_id, RealtimeNs(), msg);
+    const std::int64_t w0 = MonotonicNs();
     Check(dds_write(writer, &msg), "publishing a frame");
+    const std::int64_t w1 = MonotonicNs();
+    if (writes.size() < writes.capacity()) {
+      writes.push_back(WriteProbe::Between(n, w0, w1, before, ReadThreadTimes()));
+    }
     ++published;
     if (truth_file.is_open() && !truth_line.empty()) {
       // The ground truth of the frame as published (its index may differ after a loop).
@@ -240,6 +311,11 @@ int RunCamera(const CommonOptions& common, const CameraOptions& o) {
   health.PublishStopping();
   std::fprintf(stderr, "etde-camera: published %llu frames\n",
                static_cast<unsigned long long>(published));
+  // Why a frame was late, if it was: Cyclone's retransmit and throttle counters for the frame
+  // writer, and how long dds_write took (etde-dds-bench parses these two lines).
+  std::fprintf(stderr, "etde-camera: frame writer: %s\n",
+               FormatWriterStats(ReadWriterStats(writer)).c_str());
+  SummarizeWrites(writes);
   return 0;
 }
 

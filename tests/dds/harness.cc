@@ -12,6 +12,8 @@
 #include <functional>
 #include <thread>
 
+#include "etde/dds/scheduling.h"
+
 namespace etde::dds::test {
 
 pid_t ProcessGroup::Start(const std::string& exe, const std::vector<std::string>& args,
@@ -25,6 +27,11 @@ pid_t ProcessGroup::Start(const std::string& exe, const std::vector<std::string>
   const pid_t pid = fork();
   if (pid == 0) {
     setpgid(0, 0);  // own group: a kill reaches everything it may have started
+    // As deployed (deploy/etde@.service): real-time scheduling, so the timing the fault test
+    // checks (loss within one deadline, complete again within 1 s) holds on a busy machine.
+    // Without the privilege the components run as ordinary processes. (No allocation here:
+    // this process has DDS threads.)
+    ApplySchedulingErrno(kRealtimePath);
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
       dup2(fd, STDOUT_FILENO);

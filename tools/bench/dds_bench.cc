@@ -1,11 +1,17 @@
 // etde-dds-bench: full 640x480 frames through the DDS components on localhost.
 //   1. camera -> report latency p50/p99/max at each --rates (etde-camera preloading simulated
-//      frames, etde-pose, etde-elbow, etde-tee as separate processes), frames lost, CPU per
-//      component from /proc/<pid>/stat;
+//      frames, etde-pose, etde-elbow, etde-tee as separate processes), frames lost, degraded
+//      reports, CPU and page faults per component from /proc/<pid>/stat, the machine's load
+//      average and CPU use meanwhile; where each frame's time went (pose and estimates received
+//      here, per-frame CSV in the logs), and the camera frame writer's Cyclone statistics
+//      (retransmitted bytes, WHC throttling) and dds_write times from etde-camera's exit lines;
 //   2. the raw frame hop: a 4,915,200-byte etde::msg::PointCloudFrame ping-ponged between two
 //      processes, against `ddsperf ping/pong` with the same payload size, the same Cyclone
-//      profile and the same rate, in the same run (ratio of the median round trips).
-// Prints a table on stdout; progress on stderr.
+//      profile, rate and scheduling, in the same run, both summarised with ddsperf's own
+//      per-second statistic (SummarizeHop).
+// --sched (default fifo:20, as deploy/etde@.service) applies to this process before any
+// participant exists, so every component, the pong and ddsperf inherit it.
+// Prints Markdown tables on stdout; progress on stderr.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -13,10 +19,12 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -30,6 +38,7 @@
 #include "etde/dds/participant.h"
 #include "etde/dds/qos.h"
 #include "etde/dds/reader_waitset.h"
+#include "etde/dds/scheduling.h"
 #include "etde/dds/signals.h"
 #include "etde/io/errors.h"
 
@@ -38,18 +47,30 @@ namespace {
 using namespace etde::dds;
 
 std::string g_bin_dir;
+// The malloc settings every etde process gets from RetainFreedMemory (scheduling.h), as glibc
+// tunables for ddsperf: otherwise its tail measures first-touch page faults, not DDS.
+std::vector<std::string> g_ddsperf_env = {
+    "GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=536870912"};
 
 struct Child {
   pid_t pid = -1;
   std::string name;
 };
 
-Child Spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log) {
+// Starts `exe` in its own process group, stdout and stderr to `log`, with our environment plus
+// `extra_env` ("NAME=VALUE"). It inherits our scheduling policy.
+Child Spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log,
+            const std::vector<std::string>& extra_env = {}) {
   std::vector<std::string> argv_s = {exe};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
   argv.push_back(nullptr);
+  std::vector<std::string> env_s = extra_env;
+  for (char** e = environ; *e != nullptr; ++e) env_s.emplace_back(*e);
+  std::vector<char*> envp;
+  for (auto& e : env_s) envp.push_back(e.data());
+  envp.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
     setpgid(0, 0);
@@ -59,7 +80,7 @@ Child Spawn(const std::string& exe, const std::vector<std::string>& args, const 
       dup2(fd, 2);
       close(fd);
     }
-    execv(exe.c_str(), argv.data());
+    execve(exe.c_str(), argv.data(), envp.data());
     _exit(127);
   }
   setpgid(pid, pid);
@@ -84,18 +105,24 @@ void Stop(std::vector<Child>& children) {
   children.clear();
 }
 
-double CpuSeconds(pid_t pid) {
+// CPU seconds (utime + stime) and page faults (minor + major) of a process, /proc/<pid>/stat.
+struct ProcStat {
+  double cpu_s = 0;
+  double faults = 0;
+};
+ProcStat ReadProcStat(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
   std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const auto close = s.rfind(')');
-  if (close == std::string::npos) return 0;
+  if (close == std::string::npos) return {};
   std::istringstream rest(s.substr(close + 2));
   std::string field;
   std::vector<std::string> f;
   while (rest >> field) f.push_back(field);
-  if (f.size() < 13) return 0;
-  // Fields 14 and 15 of stat (utime, stime) are 11 and 12 after the state field.
-  return (std::stod(f[11]) + std::stod(f[12])) / static_cast<double>(sysconf(_SC_CLK_TCK));
+  if (f.size() < 13) return {};
+  // Fields 10, 12, 14, 15 of stat (minflt, majflt, utime, stime) are 7, 9, 11, 12 here.
+  return {(std::stod(f[11]) + std::stod(f[12])) / static_cast<double>(sysconf(_SC_CLK_TCK)),
+          std::stod(f[7]) + std::stod(f[9])};
 }
 
 struct Percentiles {
@@ -113,18 +140,89 @@ Percentiles Summarize(std::vector<double> v) {
   return p;
 }
 
-struct PipelineResult {
-  double rate = 0;
-  std::uint64_t frames = 0, reports = 0, degraded = 0;
-  Percentiles latency_ms, etde_ms;
-  std::map<std::string, double> cpu_percent;
+// Where one frame's time went, each measured from the camera's publish_ns (taken right before
+// its dds_write) to when this process received: the pose estimate (frame hop + ETDE's pose),
+// the later of the EDE/TDE estimates (+ partition, work hop, EDE/TDE, result hop), the report.
+struct FrameTimes {
+  std::int64_t publish_ns = 0;
+  double pose_ms = -1, elbow_ms = -1, tee_ms = -1, report_ms = -1, etde_ms = -1;
+  bool degraded = false;
 };
 
-PipelineResult RunPipeline(int domain, double rate, std::uint64_t frames, const std::string& logs,
-                           const std::string& scenario) {
+// What the rest of the machine was doing meanwhile: the 1-minute load average sampled once a
+// second, and the share of both cores that was busy (/proc/stat, every process included).
+class MachineLoad {
+ public:
+  MachineLoad() : busy0_(ReadCpu()) {}
+  void Sample() {
+    std::ifstream in("/proc/loadavg");
+    double l1 = 0;
+    if (in >> l1) {
+      min_ = std::min(min_, l1);
+      max_ = std::max(max_, l1);
+      sum_ += l1;
+      ++n_;
+    }
+  }
+  std::string Describe() const {
+    const auto [busy1, total1] = ReadCpu();
+    const double busy =
+        total1 > busy0_.second ? 100.0 * (busy1 - busy0_.first) / (total1 - busy0_.second) : 0.0;
+    char line[128];
+    std::snprintf(line, sizeof line, "%.2f / %.2f / %.2f (CPU busy %.0f%%)", n_ ? min_ : 0.0,
+                  n_ ? sum_ / n_ : 0.0, n_ ? max_ : 0.0, busy);
+    return line;
+  }
+
+ private:
+  // (busy jiffies, total jiffies) over all cores.
+  static std::pair<double, double> ReadCpu() {
+    std::ifstream in("/proc/stat");
+    std::string cpu;
+    double v, busy = 0, total = 0;
+    in >> cpu;
+    for (int i = 0; i < 10 && (in >> v); ++i) {
+      total += v;
+      if (i != 3 && i != 4) busy += v;  // idle, iowait
+    }
+    return {busy, total};
+  }
+  std::pair<double, double> busy0_;
+  double min_ = 1e9, max_ = 0, sum_ = 0;
+  int n_ = 0;
+};
+
+struct PipelineResult {
+  double rate = 0;
+  std::uint64_t frames = 0, reports = 0, degraded = 0, warmup_frames = 0;
+  double warmup_max_ms = 0;
+  Percentiles latency_ms, etde_ms, pose_ms, estimates_ms;
+  // Of the frames at or above the p99 latency: how many spent most of their time before the
+  // pose arrived (camera -> ETDE), between pose and estimates, between estimates and report.
+  std::size_t tail = 0, tail_in_frame_hop = 0, tail_in_work = 0, tail_in_report = 0;
+  std::map<std::string, double> cpu_percent, faults_per_frame;
+  std::string load;
+  std::string camera_writer, camera_write_ms;  // from etde-camera's exit summary
+};
+
+// The value after "PREFIX" on the last line of `log` that has it ("" when none).
+std::string LastLogValue(const std::string& log, const std::string& prefix) {
+  std::ifstream in(log);
+  std::string line, value;
+  while (std::getline(in, line)) {
+    if (const auto at = line.find(prefix); at != std::string::npos) {
+      value = line.substr(at + prefix.size());
+    }
+  }
+  return value;
+}
+
+PipelineResult RunPipeline(int domain, double rate, std::uint64_t frames, double warmup_s,
+                           const std::string& logs, const std::string& scenario) {
   PipelineResult res;
   res.rate = rate;
   res.frames = frames;
+  res.warmup_frames = static_cast<std::uint64_t>(std::lround(warmup_s * rate));
   const std::string rate_set = "camera.rate_hz=" + std::to_string(rate);
   const std::vector<std::string> common = {"--domain", std::to_string(domain), "--set", rate_set};
   std::vector<Child> children;
@@ -133,7 +231,11 @@ PipelineResult RunPipeline(int domain, double rate, std::uint64_t frames, const 
   }
   Participant participant(domain, 1.0 / rate);
   const dds_entity_t reader = participant.CreateReader(Topic::kReport);
-  ReaderWaitSet waitset(participant.handle(), {reader});
+  // Small topics only (never the 4.9 MB frames, which would add a second frame reader).
+  const dds_entity_t pose_reader = participant.CreateReader(Topic::kPose);
+  const dds_entity_t elbow_reader = participant.CreateReader(Topic::kElbowEstimate);
+  const dds_entity_t tee_reader = participant.CreateReader(Topic::kTeeEstimate);
+  ReaderWaitSet waitset(participant.handle(), {reader, pose_reader, elbow_reader, tee_reader});
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   std::vector<std::string> cam = common;
   // 64 preloaded frames approaching the elbow (every path busy), cycled.
@@ -146,46 +248,124 @@ PipelineResult RunPipeline(int domain, double rate, std::uint64_t frames, const 
   children.push_back(Spawn(g_bin_dir + "/etde-camera", cam, logs + "/etde-camera.log"));
 
   etde_msg_FrameReport msg{};
+  etde_msg_PoseEstimate pose_msg{};
+  etde_msg_ElbowEstimate elbow_msg{};
+  etde_msg_TeeEstimate tee_msg{};
   dds_sample_info_t info;
   std::vector<double> latency, etde;
   std::set<std::uint64_t> seen;
-  std::map<std::string, double> cpu0;
-  std::int64_t t0 = 0;
+  // Receive times (CLOCK_REALTIME) of the pose and estimates, by frame index; matched with the
+  // report's publish_ns afterwards (pose and estimates arrive before their report).
+  std::map<std::uint64_t, std::int64_t> pose_rx, elbow_rx, tee_rx;
+  std::map<std::uint64_t, FrameTimes> times;
+  std::map<std::string, ProcStat> stat0;
+  std::unique_ptr<MachineLoad> load;
+  std::int64_t t0 = 0, next_load_sample = 0;
   std::int64_t last = MonotonicNs();
   const double budget_s = static_cast<double>(frames) / rate + 90.0;  // + preload time
   const std::int64_t give_up = MonotonicNs() + static_cast<std::int64_t>(budget_s * 1e9);
   while (!StopRequested() && MonotonicNs() < give_up) {
     waitset.Wait(DDS_MSECS(100));
+    while (TakeNext(pose_reader, &pose_msg, info)) {
+      if (info.valid_data) pose_rx.emplace(pose_msg.frame_index, RealtimeNs());
+    }
+    while (TakeNext(elbow_reader, &elbow_msg, info)) {
+      if (info.valid_data) elbow_rx.emplace(elbow_msg.frame_index, RealtimeNs());
+    }
+    while (TakeNext(tee_reader, &tee_msg, info)) {
+      if (info.valid_data) tee_rx.emplace(tee_msg.frame_index, RealtimeNs());
+    }
     while (TakeNext(reader, &msg, info)) {
       if (!info.valid_data) continue;
       const std::int64_t now_rt = RealtimeNs();
       if (t0 == 0) {
         t0 = MonotonicNs();
-        for (auto& c : children) cpu0[c.name] = CpuSeconds(c.pid);
+        for (auto& c : children) stat0[c.name] = ReadProcStat(c.pid);
+        load = std::make_unique<MachineLoad>();
       }
       last = MonotonicNs();
       if (!seen.insert(msg.frame_index).second) continue;
-      latency.push_back(static_cast<double>(now_rt - msg.publish_ns) * 1e-6);
-      etde.push_back(static_cast<double>(msg.report_ns - msg.publish_ns) * 1e-6);
-      res.degraded += msg.degraded;
+      FrameTimes& ft = times[msg.frame_index];
+      ft.publish_ns = msg.publish_ns;
+      ft.report_ms = static_cast<double>(now_rt - msg.publish_ns) * 1e-6;
+      ft.etde_ms = static_cast<double>(msg.report_ns - msg.publish_ns) * 1e-6;
+      ft.degraded = msg.degraded;
       if (seen.size() % 300 == 0) {
         std::fprintf(stderr, "\r  %.0f Hz: %zu/%llu reports", rate, seen.size(),
                      static_cast<unsigned long long>(frames));
       }
+    }
+    if (load && MonotonicNs() >= next_load_sample) {
+      load->Sample();
+      next_load_sample = MonotonicNs() + 1000000000;
     }
     if (seen.size() >= frames) break;
     if (t0 != 0 && MonotonicNs() - last > 3000000000LL) break;  // camera done, rest lost
   }
   const double wall = static_cast<double>(last - t0) * 1e-9;
   for (auto& c : children) {
-    res.cpu_percent[c.name] = wall > 0 ? 100.0 * (CpuSeconds(c.pid) - cpu0[c.name]) / wall : 0;
+    const ProcStat now = ReadProcStat(c.pid), before = stat0[c.name];
+    res.cpu_percent[c.name] = wall > 0 ? 100.0 * (now.cpu_s - before.cpu_s) / wall : 0;
+    res.faults_per_frame[c.name] =
+        seen.empty() ? 0 : static_cast<double>(now.faults - before.faults) / seen.size();
   }
+  if (load) res.load = load->Describe();
   std::fprintf(stderr, "\n");
   dds_sample_free(&msg, &etde_msg_FrameReport_desc, DDS_FREE_CONTENTS);
   Stop(children);
   res.reports = seen.size();
+  res.camera_writer = LastLogValue(logs + "/etde-camera.log", "etde-camera: frame writer: ");
+  res.camera_write_ms = LastLogValue(logs + "/etde-camera.log", "etde-camera: dds_write ms: ");
+
+  // Per-frame breakdown: a CSV for inspection, the statistics past the warm-up, and the tail
+  // attribution.
+  const auto ms_since = [](std::int64_t rx, std::int64_t pub) {
+    return static_cast<double>(rx - pub) * 1e-6;
+  };
+  std::vector<double> pose_v, est_v;
+  char csv_name[64];
+  std::snprintf(csv_name, sizeof csv_name, "/latency_%.0fHz.csv", rate);
+  std::ofstream csv(logs + csv_name);
+  csv << "frame,publish_ns,pose_ms,elbow_ms,tee_ms,etde_report_ms,report_ms,degraded\n";
+  for (auto& [index, ft] : times) {
+    if (auto it = pose_rx.find(index); it != pose_rx.end())
+      ft.pose_ms = ms_since(it->second, ft.publish_ns);
+    if (auto it = elbow_rx.find(index); it != elbow_rx.end())
+      ft.elbow_ms = ms_since(it->second, ft.publish_ns);
+    if (auto it = tee_rx.find(index); it != tee_rx.end())
+      ft.tee_ms = ms_since(it->second, ft.publish_ns);
+    csv << index << ',' << ft.publish_ns << ',' << ft.pose_ms << ',' << ft.elbow_ms << ','
+        << ft.tee_ms << ',' << ft.etde_ms << ',' << ft.report_ms << ',' << ft.degraded << '\n';
+    if (index < res.warmup_frames) {
+      res.warmup_max_ms = std::max(res.warmup_max_ms, ft.report_ms);
+      continue;
+    }
+    latency.push_back(ft.report_ms);
+    etde.push_back(ft.etde_ms);
+    res.degraded += ft.degraded;
+    if (ft.pose_ms >= 0) pose_v.push_back(ft.pose_ms);
+    if (ft.elbow_ms >= 0 && ft.tee_ms >= 0) est_v.push_back(std::max(ft.elbow_ms, ft.tee_ms));
+  }
   res.latency_ms = Summarize(latency);
   res.etde_ms = Summarize(etde);
+  res.pose_ms = Summarize(pose_v);
+  res.estimates_ms = Summarize(est_v);
+  for (const auto& [index, ft] : times) {
+    if (index < res.warmup_frames || ft.report_ms < res.latency_ms.p99) continue;
+    ++res.tail;
+    const double hop = ft.pose_ms >= 0 ? ft.pose_ms : ft.report_ms;
+    const double est =
+        (ft.elbow_ms >= 0 && ft.tee_ms >= 0) ? std::max(ft.elbow_ms, ft.tee_ms) : hop;
+    const double work = std::max(0.0, est - hop);
+    const double report = std::max(0.0, ft.report_ms - std::max(hop, est));
+    if (hop >= work && hop >= report) {
+      ++res.tail_in_frame_hop;
+    } else if (work >= report) {
+      ++res.tail_in_work;
+    } else {
+      ++res.tail_in_report;
+    }
+  }
   return res;
 }
 
@@ -234,11 +414,59 @@ int RunPong(int domain) {
   return 0;
 }
 
-Percentiles RunHop(int domain, double rate, int samples, const std::string& self,
-                   const std::string& logs) {
+// One-hop latencies of a ping-pong, summarised exactly as ddsperf summarises its own: per 1 s
+// window (the first one, discovery and warm-up, dropped) p50 = raw[n - (n+1)/2] and
+// p99 = raw[n - (n+99)/100] of the sorted window (ddsperf.c, print_stats); then the median of the
+// per-window values, the mean over all samples and the largest. At 30 Hz a window holds 30
+// samples, so its "p99" is its largest sample: the median of the per-window p99s is a typical
+// one-second worst case, NOT the p99 over all samples (given separately for our hop, which has
+// the raw samples; ddsperf prints only its per-second lines).
+struct HopStats {
+  std::size_t n = 0, windows = 0;
+  double mean = 0, median_window_p50 = 0, median_window_p99 = 0, max = 0;
+  Percentiles pooled;  // over all samples (ours only)
+  std::string load;
+};
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// `samples`: (window index, one-hop ms).
+HopStats SummarizeHop(const std::vector<std::pair<int, double>>& samples) {
+  HopStats h;
+  std::map<int, std::vector<double>> windows;
+  std::vector<double> all;
+  for (const auto& [w, ms] : samples) {
+    if (w == 0) continue;
+    windows[w].push_back(ms);
+    all.push_back(ms);
+  }
+  std::vector<double> p50s, p99s;
+  for (auto& [w, v] : windows) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    p50s.push_back(v[n - (n + 1) / 2]);
+    p99s.push_back(v[n - (n + 99) / 100]);
+  }
+  h.n = all.size();
+  h.windows = windows.size();
+  h.median_window_p50 = Median(p50s);
+  h.median_window_p99 = Median(p99s);
+  for (double ms : all) h.mean += ms / static_cast<double>(all.size());
+  h.pooled = Summarize(all);
+  h.max = h.pooled.max;
+  return h;
+}
+
+HopStats RunHop(int domain, double rate, int samples, const std::string& self,
+                const std::string& logs) {
   std::vector<Child> children = {
       Spawn(self, {"--pong", "--domain", std::to_string(domain)}, logs + "/pong.log")};
-  std::vector<double> rtt;
+  std::vector<std::pair<int, double>> hops;
+  MachineLoad load;
   {
     Participant participant(domain, 0.1);
     const auto [reader, writer] = CreateHopEndpoints(participant, HopSide::kPing);
@@ -252,9 +480,12 @@ Percentiles RunHop(int domain, double rate, int samples, const std::string& self
     etde_msg_PointCloudFrame out{}, in{};
     dds_sample_info_t info;
     const auto period = static_cast<std::int64_t>(1e9 / rate);
+    const int per_window = std::max(1, static_cast<int>(std::lround(rate)));
     const std::int64_t start = MonotonicNs();
-    for (int i = 0; i < samples + 5 && !StopRequested(); ++i) {
+    // One warm-up window (dropped, as ddsperf drops its first second) plus `samples`.
+    for (int i = 0; i < samples + per_window && !StopRequested(); ++i) {
       SleepUntilMonotonicNs(start + i * period);
+      if (i % per_window == 0) load.Sample();
       frame.meta.index = static_cast<std::uint64_t>(i);
       const std::int64_t t = MonotonicNs();
       FrameToWire(frame, "bench", t, out);
@@ -267,35 +498,47 @@ Percentiles RunHop(int domain, double rate, int samples, const std::string& self
           if (info.valid_data && in.frame_index == frame.meta.index) got = true;
         }
       }
-      // One hop = half the round trip (as ddsperf reports it); the first 5 are warm-up.
-      if (got && i >= 5) rtt.push_back(0.5 * static_cast<double>(MonotonicNs() - t) * 1e-6);
+      // One hop = half the round trip, as ddsperf reports it (ddsperf.c, process_pong).
+      if (got)
+        hops.emplace_back(i / per_window, 0.5 * static_cast<double>(MonotonicNs() - t) * 1e-6);
     }
     dds_sample_free(&in, &etde_msg_PointCloudFrame_desc, DDS_FREE_CONTENTS);
   }
   Stop(children);
-  return Summarize(rtt);
+  HopStats h = SummarizeHop(hops);
+  h.load = load.Describe();
+  return h;
 }
 
-// ddsperf ping/pong, same payload, rate, domain and Cyclone profile; per-second lines
-// "... size 4915200 mean X us min X us 50% X us 90% X us 99% X us max X us cnt N", where
-// ddsperf's figures are already one hop: (receive time - ping time) / 2 (ddsperf.c, process_pong).
-Percentiles RunDdsperf(int domain, double rate, int seconds, const std::string& logs) {
+// ddsperf ping/pong, same payload, rate, domain, Cyclone profile, scheduling (both processes
+// inherit ours) and malloc settings; per-second lines "... size 4915200 mean X us min X us 50% X us
+// 90% X us 99% X us max X us cnt N", already one hop: (receive time - ping time) / 2 (ddsperf.c,
+// process_pong).
+HopStats RunDdsperf(int domain, double rate, int seconds, const std::string& logs) {
   const std::string d = std::to_string(domain);
+  const std::vector<std::string>& env = g_ddsperf_env;
   std::vector<Child> children = {Spawn("/usr/bin/ddsperf",
                                        {"-i", d, "-D", std::to_string(seconds + 4), "pong"},
-                                       logs + "/ddsperf-pong.log")};
+                                       logs + "/ddsperf-pong.log", env)};
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  const std::string cmd = "/usr/bin/ddsperf -i " + d + " -D " + std::to_string(seconds) + " ping " +
-                          std::to_string(static_cast<int>(rate)) + "Hz size 4915200 > " + logs +
-                          "/ddsperf-ping.log 2>&1";
-  const int rc = std::system(cmd.c_str());
+  MachineLoad load;
+  Child ping = Spawn("/usr/bin/ddsperf",
+                     {"-i", d, "-D", std::to_string(seconds), "ping",
+                      std::to_string(static_cast<int>(rate)) + "Hz", "size", "4915200"},
+                     logs + "/ddsperf-ping.log", env);
+  int status = 0;
+  while (waitpid(ping.pid, &status, WNOHANG) == 0) {
+    load.Sample();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  }
   Stop(children);
-  Percentiles p;
+  HopStats h;
   std::ifstream in(logs + "/ddsperf-ping.log");
   const std::regex line(
       R"(size 4915200 mean ([0-9.]+)us min ([0-9.]+)us 50% ([0-9.]+)us 90% ([0-9.]+)us 99% ([0-9.]+)us max ([0-9.]+)us cnt ([0-9]+))");
   std::string s;
   std::vector<double> p50s, p99s;
+  double sum = 0;
   bool first = true;
   while (std::getline(in, s)) {
     std::smatch m;
@@ -304,19 +547,21 @@ Percentiles RunDdsperf(int domain, double rate, int seconds, const std::string& 
       first = false;
       continue;
     }
+    const double cnt = std::stod(m[7]);
     p50s.push_back(std::stod(m[3]) * 1e-3);
     p99s.push_back(std::stod(m[5]) * 1e-3);
-    p.max = std::max(p.max, std::stod(m[6]) * 1e-3);
-    p.n += std::stoul(m[7]);
+    h.max = std::max(h.max, std::stod(m[6]) * 1e-3);
+    sum += std::stod(m[1]) * 1e-3 * cnt;
+    h.n += static_cast<std::size_t>(cnt);
   }
-  if (!p50s.empty()) {
-    std::sort(p50s.begin(), p50s.end());
-    std::sort(p99s.begin(), p99s.end());
-    p.p50 = p50s[p50s.size() / 2];  // median of the per-second medians
-    p.p99 = p99s[p99s.size() / 2];
-  }
-  if (rc != 0) std::fprintf(stderr, "etde-dds-bench: ddsperf exited with %d (see its log)\n", rc);
-  return p;
+  h.windows = p50s.size();
+  h.median_window_p50 = Median(p50s);
+  h.median_window_p99 = Median(p99s);
+  h.mean = h.n > 0 ? sum / static_cast<double>(h.n) : 0;
+  h.load = load.Describe();
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    std::fprintf(stderr, "etde-dds-bench: ddsperf ping failed (status %d; see its log)\n", status);
+  return h;
 }
 
 }  // namespace
@@ -330,9 +575,23 @@ int main(int argc, char** argv) {
   int hop_samples = 300;
   bool pong = false, skip_pipeline = false;
   int domain = -1;
+  double warmup_s = 1.0;
+  std::string sched = ToString(kRealtimePath);
   app.add_option("--rates", rates, "frame rates to measure, Hz (default 10 30)");
   app.add_option("--frames", frames, "frames per rate (default 300 3000)");
-  app.add_option("--hop-samples", hop_samples, "ping-pong samples for the frame hop (default 300)");
+  app.add_option("--warmup", warmup_s,
+                 "seconds of frames at the start of each rate left out of p50/p99/max/degraded "
+                 "(their max is shown apart; they still count as lost; default 1)");
+  app.add_option("--hop-samples", hop_samples,
+                 "ping-pong samples for the frame hop, after one warm-up second (default 300)");
+  app.add_option("--sched", sched,
+                 "scheduling of this process and every process it starts (components, pong, "
+                 "ddsperf): none | fifo:PRIO | rr:PRIO | nice:N (default fifo:20, as "
+                 "deploy/etde@.service; falls back to none with a warning when not permitted)");
+  bool glibc_malloc = false;
+  app.add_flag("--glibc-malloc", glibc_malloc,
+               "every process keeps glibc's default malloc settings (ETDE_GLIBC_MALLOC=1: no "
+               "RetainFreedMemory/PrefaultHeap, no tunables for ddsperf), to measure their effect");
   app.add_flag("--skip-pipeline", skip_pipeline, "only the frame hop against ddsperf");
   app.add_option("--domain", domain, "DDS domain id (default: random)");
   app.add_flag("--pong", pong, "internal: the echo side of the frame hop");
@@ -346,14 +605,27 @@ int main(int argc, char** argv) {
     if (pong) return RunPong(domain);
     if (rates.size() != frames.size())
       throw etde::io::ConfigError("--rates and --frames differ in length");
+    if (warmup_s < 0) throw etde::io::ConfigError("--warmup: must be >= 0 s");
+    // Before any participant: Cyclone's threads and every child inherit the policy.
+    Scheduling scheduling = ParseScheduling(sched);
+    std::string sched_note = ToString(scheduling);
+    if (const std::string err = ApplyScheduling(scheduling); !err.empty()) {
+      std::fprintf(stderr, "warning: --sched %s: %s; measuring with the default scheduling\n",
+                   sched.c_str(), err.c_str());
+      sched_note = "none (" + sched + " not permitted)";
+    }
+    if (glibc_malloc) {
+      setenv("ETDE_GLIBC_MALLOC", "1", 1);  // before our own participants, inherited by all
+      g_ddsperf_env.clear();
+    }
     const LoopbackConfig config = ChooseLoopbackConfig(std::string(ETDE_SOURCE_DIR) + "/deploy");
     if (!config.warning.empty()) std::fprintf(stderr, "warning: %s\n", config.warning.c_str());
     setenv("CYCLONEDDS_URI", config.uri.c_str(), 1);
     if (domain < 0) domain = 1 + static_cast<int>(getpid() % 230);
     const std::string logs = std::string(ETDE_BIN_DIR) + "/../dds_bench_logs";
     std::system(("mkdir -p " + logs).c_str());
-    std::fprintf(stderr, "etde-dds-bench: domain %d, %s, logs in %s\n", domain, config.uri.c_str(),
-                 logs.c_str());
+    std::fprintf(stderr, "etde-dds-bench: domain %d, %s, scheduling %s, logs in %s\n", domain,
+                 config.uri.c_str(), sched_note.c_str(), logs.c_str());
     InstallStopHandlers();
     std::vector<PipelineResult> results;
     if (!skip_pipeline) {
@@ -361,45 +633,89 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "pipeline at %.0f Hz, %llu frames...\n", rates[i],
                      static_cast<unsigned long long>(frames[i]));
         results.push_back(
-            RunPipeline(domain, rates[i], frames[i], logs,
+            RunPipeline(domain, rates[i], frames[i], warmup_s, logs,
                         std::string(ETDE_SOURCE_DIR) + "/config/scenarios/prototype.yaml"));
       }
     }
     const double hop_rate = 30.0;
     std::fprintf(stderr, "frame hop (etde PointCloudFrame ping-pong, 30 Hz)...\n");
-    const Percentiles ours = RunHop(domain, hop_rate, hop_samples, "/proc/self/exe", logs);
+    const HopStats ours = RunHop(domain, hop_rate, hop_samples, "/proc/self/exe", logs);
     std::fprintf(stderr, "ddsperf ping/pong, size 4915200, 30 Hz...\n");
-    const Percentiles ref = RunDdsperf(domain, hop_rate, std::max(5, hop_samples / 30), logs);
+    const HopStats ref = RunDdsperf(domain, hop_rate, std::max(5, hop_samples / 30) + 1, logs);
 
-    std::printf("\n## etde-dds-bench (640x480 frames, 4,915,200 B of points, %s)\n\n",
-                config.full ? "cyclonedds-loopback.xml" : "cyclonedds-loopback-nomin.xml");
+    std::printf(
+        "\n## etde-dds-bench (640x480 frames, 4,915,200 B of points, %s, scheduling %s, malloc "
+        "%s)\n\n",
+        config.full ? "cyclonedds-loopback.xml" : "cyclonedds-loopback-nomin.xml",
+        sched_note.c_str(), glibc_malloc ? "glibc defaults" : "RetainFreedMemory");
     if (!results.empty()) {
       std::printf(
+          "Latency statistics leave out the first %.1f s of frames (warm-up: first-touch page "
+          "faults, discovery); their max is in its own column, and they count as lost if lost.\n\n",
+          warmup_s);
+      std::printf(
           "| rate | frames | reports | lost | degraded | camera->report p50 / p99 / max ms | "
-          "camera->ETDE publish p50 / p99 ms | CPU %% camera / pose / elbow / tee |\n");
-      std::printf("|---|---|---|---|---|---|---|---|\n");
+          "warm-up max ms | camera->ETDE publish p50 / p99 ms | CPU %% camera / pose / elbow / "
+          "tee | load avg (1 min) min / mean / max |\n");
+      std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
       for (const auto& r : results) {
         std::printf(
-            "| %.0f Hz | %llu | %llu | %llu | %llu | %.2f / %.2f / %.2f | %.2f / %.2f | %.0f / "
-            "%.0f / %.0f / %.0f |\n",
+            "| %.0f Hz | %llu | %llu | %llu | %llu | %.2f / %.2f / %.2f | %.1f | %.2f / %.2f | "
+            "%.0f / %.0f / %.0f / %.0f | %s |\n",
             r.rate, static_cast<unsigned long long>(r.frames),
             static_cast<unsigned long long>(r.reports),
             static_cast<unsigned long long>(r.frames - std::min(r.frames, r.reports)),
             static_cast<unsigned long long>(r.degraded), r.latency_ms.p50, r.latency_ms.p99,
-            r.latency_ms.max, r.etde_ms.p50, r.etde_ms.p99, r.cpu_percent.at("etde-camera"),
-            r.cpu_percent.at("etde-pose"), r.cpu_percent.at("etde-elbow"),
-            r.cpu_percent.at("etde-tee"));
+            r.latency_ms.max, r.warmup_max_ms, r.etde_ms.p50, r.etde_ms.p99,
+            r.cpu_percent.at("etde-camera"), r.cpu_percent.at("etde-pose"),
+            r.cpu_percent.at("etde-elbow"), r.cpu_percent.at("etde-tee"), r.load.c_str());
+      }
+      std::printf(
+          "\n| rate | camera->pose received p50 / p99 ms | camera->later estimate received p50 / "
+          "p99 ms | tail frames (>= p99) | ... mostly before the pose / in EDE-TDE work / after "
+          "the estimates | page faults per frame camera / pose / elbow / tee |\n");
+      std::printf("|---|---|---|---|---|---|\n");
+      for (const auto& r : results) {
+        std::printf(
+            "| %.0f Hz | %.2f / %.2f | %.2f / %.2f | %zu | %zu / %zu / %zu | %.0f / %.0f / %.0f / "
+            "%.0f |\n",
+            r.rate, r.pose_ms.p50, r.pose_ms.p99, r.estimates_ms.p50, r.estimates_ms.p99, r.tail,
+            r.tail_in_frame_hop, r.tail_in_work, r.tail_in_report,
+            r.faults_per_frame.at("etde-camera"), r.faults_per_frame.at("etde-pose"),
+            r.faults_per_frame.at("etde-elbow"), r.faults_per_frame.at("etde-tee"));
+      }
+      std::printf("\n| rate | camera frame writer (Cyclone statistics) | camera dds_write ms |\n");
+      std::printf("|---|---|---|\n");
+      for (const auto& r : results) {
+        std::printf("| %.0f Hz | %s | %s |\n", r.rate, r.camera_writer.c_str(),
+                    r.camera_write_ms.c_str());
       }
     }
-    std::printf("\n| frame hop (round trip / 2), 30 Hz | samples | p50 ms | p99 ms | max ms |\n");
-    std::printf("|---|---|---|---|---|\n");
-    std::printf("| etde PointCloudFrame ping-pong | %zu | %.2f | %.2f | %.2f |\n", ours.n, ours.p50,
-                ours.p99, ours.max);
-    std::printf("| ddsperf ping/pong KS 4915200 B | %zu | %.2f | %.2f* | %.2f |\n", ref.n, ref.p50,
-                ref.p99, ref.max);
-    std::printf("(* ddsperf: median over its per-second p99s)\n");
-    std::printf("\nframe hop ratio etde/ddsperf (p50): %.2f (target <= 1.5)\n",
-                ref.p50 > 0 ? ours.p50 / ref.p50 : 0.0);
+    std::printf(
+        "\nFrame hop, 30 Hz, one hop = round trip / 2. Both rows use ddsperf's own statistic: "
+        "per 1 s window p50 and p99 (at 30 samples a window's p99 is its max), median over the "
+        "windows; the first second dropped. Mean and max are over all samples; ddsperf gives no "
+        "raw samples, so the p99 over samples exists for ours only. ddsperf runs with the same "
+        "profile, scheduling and malloc settings (GLIBC_TUNABLES) as the components.\n\n");
+    std::printf(
+        "| frame hop | samples | windows | mean ms | median window p50 ms | median window p99 "
+        "ms | max ms | p50 / p99 over samples ms | load avg min / mean / max |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| etde PointCloudFrame ping-pong | %zu | %zu | %.2f | %.2f | %.2f | %.2f | %.2f / %.2f | "
+        "%s |\n",
+        ours.n, ours.windows, ours.mean, ours.median_window_p50, ours.median_window_p99, ours.max,
+        ours.pooled.p50, ours.pooled.p99, ours.load.c_str());
+    std::printf(
+        "| ddsperf ping/pong KS 4915200 B | %zu | %zu | %.2f | %.2f | %.2f | %.2f | - | %s |\n",
+        ref.n, ref.windows, ref.mean, ref.median_window_p50, ref.median_window_p99, ref.max,
+        ref.load.c_str());
+    const auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+    std::printf(
+        "\nframe hop ratio etde/ddsperf: median window p50 %.2f, mean %.2f, median window p99 "
+        "%.2f (target <= 1.5)\n",
+        ratio(ours.median_window_p50, ref.median_window_p50), ratio(ours.mean, ref.mean),
+        ratio(ours.median_window_p99, ref.median_window_p99));
     return 0;
   });
 }

@@ -4,6 +4,7 @@
 #include <string>
 #include <thread>
 
+#include "etde/dds/scheduling.h"
 #include "etde/dds/signals.h"
 #include "etde_msgs.h"
 
@@ -43,6 +44,8 @@ dds_return_t Check(dds_return_t rc, std::string_view what) {
 }
 
 Participant::Participant(int domain, double frame_period_s) : frame_period_s_(frame_period_s) {
+  // Before any frame flows: frame-sized buffers are then reused, not re-faulted (scheduling.h).
+  RetainFreedMemory();
   participant_ = dds_create_participant(
       domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(domain), nullptr, nullptr);
   Check(participant_, "creating the DDS participant");

@@ -22,7 +22,9 @@ dds_return_t Check(dds_return_t rc, std::string_view what);
 
 class Participant {
  public:
-  // `domain` < 0 selects the default domain (CYCLONEDDS_URI's Id, else 0).
+  // `domain` < 0 selects the default domain (CYCLONEDDS_URI's Id, else 0). Also makes the
+  // process keep freed heap memory (RetainFreedMemory, scheduling.h): every etde process that
+  // moves frames has a participant.
   Participant(int domain, double frame_period_s);
   ~Participant();
   Participant(const Participant&) = delete;

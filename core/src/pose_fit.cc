@@ -1,5 +1,6 @@
 #include "etde/pose_fit.h"
 
+#include <ceres/jet.h>
 #include <ceres/tiny_solver.h>
 
 #include <Eigen/Dense>
@@ -407,6 +408,36 @@ std::array<double, 7> PointResidualJacobian(const EllipticCylinder& model, PoseR
   double residual = 0.0;
   std::array<double, 7> jacobian{};
   cost(x.data(), &residual, jacobian.data());
+  return jacobian;
+}
+
+std::array<double, 7> PointResidualJacobianAutoDiff(const EllipticCylinder& model,
+                                                    PoseResidual kind, const Eigen::Vector3d& p) {
+  using Jet = ceres::Jet<double, kNumParameters>;
+  const Eigen::Matrix<double, kNumParameters, 1> x0 = ParametersOf(model);
+  Jet x[kNumParameters];
+  for (int j = 0; j < kNumParameters; ++j) x[j] = Jet(x0[j], j);
+  using std::cos;
+  using std::sin;
+  // Rows Y and Z of Rz(x4)·Ry(x3), then times the model's rotation (the tilts' start).
+  const Jet ca = cos(x[3]), sa = sin(x[3]), cb = cos(x[4]), sb = sin(x[4]);
+  const Jet m1[3] = {sb * ca, cb, sb * sa};
+  const Jet m2[3] = {-sa, Jet(0.0), ca};
+  const Eigen::Matrix3d& start = model.rotation;
+  Jet r1[3], r2[3];
+  for (int j = 0; j < 3; ++j) {
+    r1[j] = m1[0] * start(0, j) + m1[1] * start(1, j) + m1[2] * start(2, j);
+    r2[j] = m2[0] * start(0, j) + m2[1] * start(1, j) + m2[2] * start(2, j);
+  }
+  const Conic<Jet> q = ConicFromParameters(x[0], x[1], x[2]);
+  const Jet& oy = x[5];
+  const Jet& oz = x[6];
+  const Jet c = oy * (q.yy * oy + q.yz * oz) + oz * (q.yz * oy + q.zz * oz) - Jet(1.0);
+  const double range = p.norm();
+  const Jet r = Residual(kind, r1, r2, oy, oz, q, c, x[0], p.x() / range, p.y() / range,
+                         p.z() / range, range);
+  std::array<double, 7> jacobian{};
+  for (int j = 0; j < kNumParameters; ++j) jacobian[j] = r.v[j];
   return jacobian;
 }
 

@@ -129,6 +129,30 @@ TEST(PoseGeometry, ResidualJacobianMatchesFiniteDifferences) {
   }
 }
 
+TEST(PoseGeometry, ResidualJacobianMatchesAutoDiff) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int compared = 0;
+  for (PoseResidual kind : {PoseResidual::kAlongRay, PoseResidual::kCanonical}) {
+    for (int trial = 0; trial < 40; ++trial) {
+      const PipePose pose = RandomPose(rng);
+      const EllipticCylinder model = CylinderFromPose(pose);
+      const Eigen::Vector3d dir = Eigen::Vector3d(1.0, 0.45 * u(rng), 0.45 * u(rng)).normalized();
+      const double range = test::StraightPipeRange(pose, dir);
+      if (!std::isfinite(range)) continue;
+      const Eigen::Vector3d p = (range + 0.005 * u(rng)) * dir;
+      const std::array<double, 7> analytic = PointResidualJacobian(model, kind, p);
+      const std::array<double, 7> autodiff = PointResidualJacobianAutoDiff(model, kind, p);
+      for (int j = 0; j < 7; ++j) {
+        EXPECT_NEAR(analytic[j], autodiff[j], 1e-9 * std::max(1.0, std::abs(autodiff[j])))
+            << kPoseResidualNames[int(kind)] << " parameter " << j << " trial " << trial;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 60);
+}
+
 TEST(PoseGeometry, AlignRollPutsZAlongGravity) {
   std::mt19937_64 rng(2);
   for (int k = 0; k < 20; ++k) {

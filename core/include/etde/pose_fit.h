@@ -78,6 +78,10 @@ double RangeNoiseScale(const EllipticCylinder& cylinder, const Eigen::Vector3d& 
 // All zero where the ray misses the model.
 std::array<double, 7> PointResidualJacobian(const EllipticCylinder& model, PoseResidual kind,
                                             const Eigen::Vector3d& p);
+// The same derivatives by automatic differentiation (ceres::Jet) of the templated residual: the
+// reference the analytic Jacobian is tested against (the solver itself uses the analytic one).
+std::array<double, 7> PointResidualJacobianAutoDiff(const EllipticCylinder& model,
+                                                    PoseResidual kind, const Eigen::Vector3d& p);
 
 struct CylinderFitSummary {
   bool converged = false;

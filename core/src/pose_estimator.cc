@@ -159,8 +159,9 @@ const PoseResult& PipePoseEstimator::Estimate(const Frame& frame, const PoseRang
   bands.pose_near_m = range.near_m;
   bands.pose_far_m = range.far_m;
   // Warm sampling from the last trusted frame's pixels, tested against its model (selection
-  // independent of this frame's range noise); the cold one-pass scheme otherwise.
-  if (s.has_previous && s.hints.AppliesTo(frame, pp, bands)) {
+  // independent of this frame's range noise); the warm overload itself falls back to the cold
+  // one-pass scheme when the hints do not apply to this frame and range.
+  if (s.has_previous) {
     SampleBandPoints(frame, pp, bands, s.hints, s.previous, s.samples);
   } else {
     SampleBandPoints(frame, pp, bands, s.samples);

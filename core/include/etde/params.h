@@ -71,10 +71,8 @@ struct PoseRangeParams {
   // Kept between the cut pose range and the predicted S_E: the Δx_E scatter before the cut
   // (p95 ≈ 0.1 m) and the camera pitch moving X_C of the band's wall points (r·sin 1° ≈ 4 mm).
   double feature_margin_m = 0.1;
-  // Shortest range fitted: two δ_B = 0.05 m bands with 0.1 m between them. Measured on 30 m of
-  // straight pipe (default noise): tilt p95 0.14° / offset p95 1.4 mm at 0.2 m, 0.36° / 3.4 mm
-  // at 0.1 m, 0.08° / 0.8 mm at 0.7 m; a pose held over 0.1 m of the simulator's wobble drifts
-  // up to 0.19°, so below 0.2 m holding is the better estimate.
+  // Shortest range fitted: two δ_B = 0.05 m bands with 0.1 m between them. Below 0.2 m the fit's
+  // tilt grows past what a held pose drifts (measured: docs/results.md), so holding is better.
   double min_span_m = 0.2;
   // Longest odometer distance a pose is held (then the configured range is fitted again). The
   // simulator's wobble (pitch ±0.5° per 1.7 m, yaw ±0.5° per 2.3 m, lens ±5 mm) changes the
@@ -89,10 +87,10 @@ struct PoseRangeParams {
   bool follow_feature = true;
   // An elbow detected while its Δx_E is unknown (the tangent point T_E = S_E + sqrt(r² + 2 R_E r)
   // lies beyond etde_far_m: 1.14 m past S_E for a 5D bend, so Δx_E is measured only from
-  // S_E < 0.87 m, when the configured pose range is already 0.3 m into the bend; measured: tilt
-  // 0.4° at Δx_E = 1.0 m, 4.9° at 0.6 m) is taken to start at etde_near_m until a measured Δx_E
-  // replaces it. The detection's inner outliers lie in the ETDE band, and every first detection
-  // in the default suite is at Δx_E ≥ 1.45 m, so the assumption errs early (a cut or hold of a
+  // S_E < 0.87 m, when the configured pose range is already 0.3 m into the bend and tilts the
+  // fit by degrees) is taken to start at etde_near_m until a measured Δx_E replaces it. The
+  // detection's inner outliers lie in the ETDE band, and first detections come at Δx_E well
+  // beyond etde_near_m (docs/results.md), so the assumption errs early (a cut or hold of a
   // still straight range), not late.
   bool assume_start_on_detection = true;
 };
@@ -109,11 +107,9 @@ struct DetectionParams {
   double wall_margin_m = 0.02;      // band around the wall that counts as on-pipe (depth noise)
   int num_inner_annuli = 5;         // annuli inside the wall, r - margin - k δ_r
   int num_outer_annuli = 5;         // annuli outside the wall, r + margin + k δ_r
-  // At N_p = 1: an annulus is occupied at ≥ this count / N_p. Not in Table 4. Measured on the
-  // simulator's straight-pipe suites (straight_km, noise ×3, multipath, rope, robustness): the
-  // first false detections appear at 8 and none at 16, so 48 keeps a 3× margin over the
-  // highest clean value tried while a reducing tee (r_B = 0.6 r) is seen ≥ 1.4 m ahead (at 64
-  // it was 1.33 m: fewer outer outliers through its smaller opening).
+  // At N_p = 1: an annulus is occupied at ≥ this count / N_p. Not in Table 4. On the simulator's
+  // straight-pipe suites false detections stop between 8 and 16, so 48 keeps a 3× margin, low
+  // enough that a reducing tee (r_B = 0.6 r) is still seen ≥ 1.4 m ahead (docs/results.md).
   int min_points_per_annulus = 48;
   int min_inner_annuli = 2;         // elbow when at least this many inner annuli are occupied
   int min_outer_annuli = 2;         // tee when at least this many outer annuli are occupied

@@ -3,7 +3,7 @@
 # Each comment gives the meaning, the source and [allowed range unit].
 # Override any key on the command line: --set section.key=value
 
-# ToF camera: LUCID Helios2 defaults (reference.md), 640x480, 69x51 deg, 10 Hz
+# ToF camera: LUCID Helios2 defaults (docs/glossary.md), 640x480, 69x51 deg, 10 Hz
 camera:
   # sensor columns [1..4096]
   width: 640

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Cyclone DDS 0.10 profile for running every etde component on one machine over loopback.
-     Sized for 640x480x16 B = 4.9 MB point-cloud frames at up to 30 Hz (reference.md):
+     Sized for 640x480x16 B = 4.9 MB point-cloud frames at up to 30 Hz (docs/glossary.md):
      - only `lo`, so nothing leaves the machine and other hosts on the LAN never see the domain;
      - MaxMessageSize 65500 B (the largest UDP datagram) cuts the fragment count of a frame ~45x
        compared with the 14720 B default;

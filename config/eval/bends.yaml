@@ -1,5 +1,6 @@
 # Bend radius: 1D (R_E 508 mm, B16.28 short radius), 1.5D (762 mm, the prototype), 3D (1524 mm)
-# and 5D (2540 mm) 90° bends of NPS 20 (reference.md "Pipe fittings"), direction 0 (right).
+# and 5D (2540 mm) 90° bends of NPS 20 (docs/glossary.md, Sources: "Pipe fittings"),
+# direction 0 (right).
 # Run from 3.5 m before S_E (station 6.0 m) to 0.3 m past it. Default noise, multipath off.
 name: bends
 description: "90 deg bends of 1D / 1.5D / 3D / 5D radius"

@@ -1,4 +1,4 @@
-# Elbow direction every 30° (θ_E = -150 ... 180°; conventions.md: 0 right, 90 down, -90 up),
+# Elbow direction every 30° (θ_E = -150 ... 180°; docs/conventions.md: 0 right, 90 down, -90 up),
 # the prototype's 90° 1.5D elbow (S_E at station 6.0 m), run from 3.5 m before S_E to 0.3 m past
 # it. Default noise, multipath off.
 name: elbow_directions

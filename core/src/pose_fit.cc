@@ -459,7 +459,7 @@ bool AlignRollTo(const EllipticCylinder& in, const Eigen::Vector3d& down_camera,
 }
 
 PipePose PoseFromCylinder(const EllipticCylinder& cyl) {
-  const Eigen::Matrix3d& r = cyl.rotation;  // Rz(yaw)·Ry(pitch)·Rx(roll), conventions.md
+  const Eigen::Matrix3d& r = cyl.rotation;  // Rz(yaw)·Ry(pitch)·Rx(roll), docs/conventions.md
   PipePose pose;
   pose.pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
   pose.yaw = std::atan2(r(1, 0), r(0, 0));

@@ -204,7 +204,7 @@ TEST_F(TempDir, WriterRejectsNonIncreasingIndex) {
 }
 
 // --------------------------------------------------------------------------------------------
-// Optical ↔ camera (conventions.md: X_C = z_O, Y_C = x_O, Z_C = y_O)
+// Optical ↔ camera (docs/conventions.md: X_C = z_O, Y_C = x_O, Z_C = y_O)
 
 TEST_F(TempDir, OpticalRecordingIsConvertedToCameraOnRead) {
   // Hand-made optical-frame recording: a point 2 m ahead (z_O), 0.5 m right (x_O), 0.25 m down

@@ -1,4 +1,4 @@
-// The offline-results JSON of one FrameReport against conventions.md: keys, order, types,
+// The offline-results JSON of one FrameReport against docs/conventions.md: keys, order, types,
 // units (degrees, metres), nulls for unknowns, the presence rule of "elbow"/"tee", wrapping of
 // θ, round-trip precision, and the comparison helper.
 #include "etde/offline/report_json.h"

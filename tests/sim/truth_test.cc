@@ -1,4 +1,4 @@
-// Ground truth in the definitions of conventions.md: Δx to S_E and O_T at known stations,
+// Ground truth in the definitions of docs/conventions.md: Δx to S_E and O_T at known stations,
 // directions in the SCS, the pose β, the vertical-pipe SCS by parallel transport, odometer
 // and IMU.
 #include <gtest/gtest.h>

@@ -3,7 +3,7 @@
 // with the branch opening + branch cylinder). A scene is the union of tubes around centreline
 // segments and arcs; an organized camera frame is ray-cast from inside it (the first wall hit of
 // each pixel's ray), so occlusion and sampling are what a camera on the axis would see.
-// Intensity is cos(incidence) / range² (reference.md: ToF amplitude). No noise: the expected
+// Intensity is cos(incidence) / range² (docs/glossary.md: ToF amplitude). No noise: the expected
 // estimates are the scene's parameters exactly. Independent of the simulator and of the pose
 // estimator.
 #pragma once

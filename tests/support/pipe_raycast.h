@@ -1,7 +1,7 @@
 // A closed-form ray cast of a straight elliptic pipe for a known camera pose: the independent
 // expectation of the pose tests (no dependency on the simulator). Range noise is Gaussian along
 // each ray, σ(ρ) = sigma0 + sigma2·ρ² (ToF noise grows as the return weakens, ∝ range², see
-// reference.md), plus optional flying pixels and dropouts.
+// docs/glossary.md), plus optional flying pixels and dropouts.
 #pragma once
 
 #include <cstdint>
@@ -22,7 +22,7 @@ struct RaycastNoise {
   static RaycastNoise Default() { return {0.001, 0.003, 0.005, 0.02}; }
 };
 
-// Renders an organized camera-frame frame (conventions.md) of the straight pipe with section
+// Renders an organized camera-frame frame (docs/conventions.md) of the straight pipe with section
 // (pose.d_max, pose.d_min, pose.ovality_angle), the camera at `pose`. Pinhole rays through the
 // pixel centres of `camera` (width × height, hfov × vfov). Returns beyond camera.max_range_m or
 // nearer than camera.min_range_m are invalid. `out` is reused (resized only when needed).

@@ -1,4 +1,4 @@
-// Per-frame outputs of EDE and TDE, and the fused report (conventions.md "Offline results").
+// Per-frame outputs of EDE and TDE, and the fused report (docs/conventions.md "Offline results").
 // A parameter a frame cannot support is std::nullopt, never a made-up number.
 #pragma once
 

@@ -1,4 +1,4 @@
-// One ToF frame in the camera frame (C): X forward, Y right, Z down (conventions.md).
+// One ToF frame in the camera frame (C): X forward, Y right, Z down (docs/conventions.md).
 #pragma once
 
 #include <Eigen/Core>

@@ -17,7 +17,7 @@ class ParamVisitor {
   // A real value in SI units (metres, seconds, hertz) within [min, max].
   virtual void Real(std::string_view key, double& value, double min, double max,
                     std::string_view unit, std::string_view help) = 0;
-  // An angle held in radians but written in degrees: `key` ends in "_deg" (conventions.md).
+  // An angle held in radians but written in degrees: `key` ends in "_deg" (docs/conventions.md).
   virtual void AngleDeg(std::string_view key, double& radians, double min_deg, double max_deg,
                         std::string_view help) = 0;
   virtual void Integer(std::string_view key, int& value, int min, int max,

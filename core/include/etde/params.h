@@ -17,7 +17,7 @@ constexpr double RadToDeg(double rad) {
   return rad * 180.0 / std::numbers::pi;
 }
 
-// The ToF camera (LUCID Helios2 defaults, reference.md).
+// The ToF camera (LUCID Helios2 defaults, docs/glossary.md).
 struct CameraParams {
   int width = 640;
   int height = 480;
@@ -39,7 +39,7 @@ struct BandParams {
 enum class PoseResidual { kAlongRay = 0, kCanonical = 1 };
 constexpr std::string_view kPoseResidualNames[] = {"along_ray", "canonical"};
 
-// §4.1 and the SPPE/RU-EPD fit (reference.md).
+// §4.1 and the SPPE/RU-EPD fit (docs/glossary.md).
 struct PoseParams {
   int num_points = 64;             // M, Table 4: points sampled in two bands (M/2 each)
   double band_thickness_m = 0.05;  // δ_B, Table 4
@@ -53,7 +53,7 @@ struct PoseParams {
   // of the cells has likely fitted wrong points (measured: wrong fits ≤ 30 of 64, good ≥ 45).
   int min_inliers = 32;
   // along_ray only: weight each residual by the inverse of its expected range noise,
-  // σ ∝ range²/cos(incidence) (the ToF amplitude model, reference.md), so the fit is maximum-
+  // σ ∝ range²/cos(incidence) (the ToF amplitude model, docs/glossary.md), so the fit is maximum-
   // likelihood under range-dependent noise. The canonical residual is always unweighted.
   bool weight_by_amplitude = true;
   // Gravity closer than this to the pipe axis (vertical pipe): roll is unobservable from it.

@@ -1,5 +1,5 @@
 // β = (D_max, D_min, roll, pitch, yaw, dy, dz): the camera pose in the straight pipe's SCS and
-// the elliptic cross-section (§4.1, conventions.md "Pose").
+// the elliptic cross-section (§4.1, docs/conventions.md "Pose").
 #pragma once
 
 #include <Eigen/Core>

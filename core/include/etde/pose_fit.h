@@ -1,7 +1,7 @@
 // The elliptic-cylinder model of a straight pipe seen from the camera, and its Levenberg–Marquardt
 // fit to the band samples (§4.1 with the SPPE scheme, the paper's [17]; residual after RU-EPD,
-// reference.md). Fixed-size buffers and a fixed-size ceres::TinySolver with analytic derivatives:
-// no allocation per solve.
+// docs/glossary.md). Fixed-size buffers and a fixed-size ceres::TinySolver with analytic
+// derivatives: no allocation per solve.
 #pragma once
 
 #include <Eigen/Core>
@@ -34,7 +34,7 @@ void EllipseAxes(const Eigen::Matrix2d& conic, double& a, double& b, double& psi
 double RayCylinderRange(const EllipticCylinder& cylinder, const Eigen::Vector3d& dir);
 
 // Rotates the pipe frame about its axis so that its Z points along `down_camera` projected
-// perpendicular to the axis (conventions.md: Z_S toward gravity). Returns false, leaving `out`
+// perpendicular to the axis (docs/conventions.md: Z_S toward gravity). Returns false, leaving `out`
 // untouched, when `down_camera` is within asin(min_sin) of the axis (roll unobservable).
 bool AlignRollTo(const EllipticCylinder& in, const Eigen::Vector3d& down_camera, double min_sin,
                  EllipticCylinder& out);
@@ -66,7 +66,7 @@ double PointResidual(const EllipticCylinder& cylinder, PoseResidual kind, const 
 // Expected range noise of camera point `p` on the wall of `cylinder`, up to a constant factor:
 // (t / 1 m)² / cos(incidence) at the model's wall point (range t) on p's ray, because the ToF
 // amplitude falls as cos(incidence)/ρ² and the random range noise grows as 1/amplitude
-// (reference.md). cos is floored at 0.05 (grazing). Weighting each along-ray residual by its
+// (docs/glossary.md). cos is floored at 0.05 (grazing). Weighting each along-ray residual by its
 // inverse makes the least squares the maximum-likelihood fit under that noise (the near band's
 // precise points are no longer swamped by the far band's grazing ones).
 double RangeNoiseScale(const EllipticCylinder& cylinder, const Eigen::Vector3d& p);

@@ -1,4 +1,4 @@
-// etde-inspect RECORDING: a summary of a recording directory (conventions.md format).
+// etde-inspect RECORDING: a summary of a recording directory (docs/conventions.md format).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>

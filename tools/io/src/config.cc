@@ -110,7 +110,7 @@ class YamlDumper : public ParamVisitor {
  private:
   static std::string_view SectionComment(std::string_view name) {
     if (name == "camera")
-      return "ToF camera: LUCID Helios2 defaults (reference.md), 640x480, 69x51 deg, 10 Hz";
+      return "ToF camera: LUCID Helios2 defaults (docs/glossary.md), 640x480, 69x51 deg, 10 Hz";
     if (name == "bands") return "X-ranges of the camera-frame cloud used by each stage (§6.1)";
     if (name == "pose") return "Camera pose and pipe diameter fit (§4.1, SPPE / RU-EPD), Table 4";
     if (name == "detection") return "Elbow / tee detection by concentric annuli (§4.2), Table 4";

@@ -1,6 +1,7 @@
 // etde-offline: runs the whole RT-ETDE pipeline (Fig. 4) over a recording and prints the
-// offline results, one JSON object per frame in frame order (conventions.md "Offline results").
-// stdout carries nothing but those lines; diagnostics and progress go to stderr.
+// offline results, one JSON object per frame in frame order (the contract: docs/conventions.md,
+// "Offline results"). stdout carries nothing but those lines; diagnostics and progress go to
+// stderr.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -46,7 +47,7 @@ class Progress {
 int Run(int argc, char** argv) {
   CLI::App app{
       "Runs the RT-ETDE pipeline over a recording and prints one JSON object per frame on "
-      "stdout (JSON Lines, conventions.md \"Offline results\"). Unknown parameters are null; "
+      "stdout (JSON Lines, docs/conventions.md \"Offline results\"). Unknown parameters are null; "
       "'elbow' is an object exactly when pipe_type is \"elbow\", 'tee' exactly when it is "
       "\"tee\"; when the pose fit fails every pose field is null and the reason goes to stderr.",
       kProgram};

@@ -20,7 +20,7 @@ Json Degrees(std::optional<double> radians) {
   return Number(RadToDeg(*radians));
 }
 
-// Direction angles in (-180, 180] (conventions.md).
+// Direction angles in (-180, 180] (docs/conventions.md).
 Json DirectionDegrees(std::optional<double> radians) {
   if (!radians || !std::isfinite(*radians)) return nullptr;
   double deg = std::remainder(RadToDeg(*radians), 360.0);  // [-180, 180]

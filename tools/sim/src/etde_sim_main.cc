@@ -1,4 +1,4 @@
-// etde-sim: renders a scenario's run into a recording (conventions.md) with ground truth
+// etde-sim: renders a scenario's run into a recording (docs/conventions.md) with ground truth
 // beside it, or one frame into a preview PNG.
 //   etde-sim SCENARIO OUT_DIR [--seed N] [--rate HZ] [--from M --to M] [--set k=v ...]
 //            [--format pcd|pcd_ascii|pcd_compressed|ply] [--frame camera|optical]
@@ -143,7 +143,7 @@ int Run(const fs::path& scenario_file, const fs::path& out, const std::vector<st
 int main(int argc, char** argv) {
   CLI::App app{
       "Renders a simulated ToF pipeline run (config/scenarios/README.md) into a recording "
-      "directory (frame files + frames.csv, conventions.md) with ground_truth.jsonl and "
+      "directory (frame files + frames.csv, docs/conventions.md) with ground_truth.jsonl and "
       "simulation.json beside it; or, with --preview, one frame into a PNG (range | intensity | "
       "top view). Deterministic for a given seed.",
       "etde-sim"};

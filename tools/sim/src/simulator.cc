@@ -413,7 +413,7 @@ void Simulator::Render(double station_m, std::uint64_t frame_index, Frame& out,
         sigma_factor *= 1.0 + ph.multipath_noise * conc;
       }
       if (ph.depth_noise) {
-        // σ ∝ 1/amplitude (1/SNR), with a floor and a cap (reference.md, ToF error physics).
+        // σ ∝ 1/amplitude (1/SNR), with a floor and a cap (docs/glossary.md, ToF error physics).
         const double sigma = std::clamp(ph.depth_sigma_unit_m / std::max(amp, 1e-12),
                                         ph.depth_sigma_floor_m, ph.depth_sigma_max_m);
         r += sigma_factor * sigma * rng.Normal();

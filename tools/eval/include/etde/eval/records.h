@@ -16,7 +16,7 @@ enum class FeatureKind : std::uint8_t { kElbow = 0, kTee = 1 };
 const char* ToString(FeatureKind kind);  // "elbow" | "tee"
 PipeType PipeTypeOf(FeatureKind kind);
 
-// Ground truth of one feature as seen from one frame (conventions.md definitions).
+// Ground truth of one feature as seen from one frame (docs/conventions.md definitions).
 struct TruthFeature {
   FeatureKind kind = FeatureKind::kElbow;
   int id = 0;             // identifies the feature within its run (the scenario segment index)

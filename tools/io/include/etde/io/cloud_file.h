@@ -1,6 +1,6 @@
 // One point cloud file (PCD ascii / binary / binary_compressed, or binary PLY) with the fields
 // x y z intensity as float32, organized (width × height) or not (height 1), NaN for invalid
-// points (conventions.md, "Recording format"). The points are written and read as they are: no
+// points (docs/conventions.md, "Recording format"). The points are written and read as they are: no
 // frame conversion happens here (RecordingWriter / RecordingReader do that).
 #pragma once
 

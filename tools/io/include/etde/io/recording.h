@@ -1,4 +1,4 @@
-// A recording directory (conventions.md, "Recording format"): one cloud file per frame,
+// A recording directory (docs/conventions.md, "Recording format"): one cloud file per frame,
 // frame_%06d.pcd or .ply, and frames.csv with one row per frame:
 //   index,file,odometer_m,gravity_x,gravity_y,gravity_z,stamp_ns
 // Points and gravity are stored in the camera frame or the optical frame (`frame`); inside the
@@ -18,7 +18,7 @@
 
 namespace etde::io {
 
-// The frame a recording's points and gravity are stored in (conventions.md).
+// The frame a recording's points and gravity are stored in (docs/conventions.md).
 enum class PointFrame { kCamera, kOptical };
 
 // "camera" or "optical"; anything else throws ConfigError.

@@ -1,5 +1,5 @@
-// A FrameReport as one line of the offline results (conventions.md "Offline results"), shared by
-// etde-offline, etde-eval and the DDS monitor/tests so every tool writes the same JSON.
+// A FrameReport as one line of the offline results (docs/conventions.md "Offline results"), shared
+// by etde-offline, etde-eval and the DDS monitor/tests so every tool writes the same JSON.
 //
 // What is written, exactly:
 //   {"frame", "odometer_m", "pipe_type", "pose", "elbow", "tee"} in this order.
@@ -9,7 +9,7 @@
 //   - "elbow" is an object exactly when pipe_type is "elbow", "tee" exactly when pipe_type is
 //     "tee"; otherwise null. So at most one of them is an object, and a reader can test either
 //     pipe_type or the object. Inside the object, a parameter the frame could not support is null.
-//   - theta_deg is wrapped into (-180, 180] (conventions.md "Direction angles").
+//   - theta_deg is wrapped into (-180, 180] (docs/conventions.md "Direction angles").
 //   - Numbers are written with the shortest text that reads back to the same double (at most 17
 //     significant digits), so comparisons at 1e-6 are limited only by the computation.
 #pragma once
@@ -23,7 +23,7 @@ namespace etde::offline {
 
 using Json = nlohmann::ordered_json;
 
-// The JSON object of one frame (key order as in conventions.md).
+// The JSON object of one frame (key order as in docs/conventions.md).
 Json ReportToJson(const FrameReport& report);
 
 // ReportToJson(report) as one line of text, without the trailing newline.

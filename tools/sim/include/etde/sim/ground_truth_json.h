@@ -1,6 +1,6 @@
 // The simulator's ground-truth file: ground_truth.jsonl beside a recording, one JSON object per
 // frame (config/scenarios/README.md, "Ground truth"). Units are in the key names; angles in
-// degrees, as for every human-facing output (conventions.md).
+// degrees, as for every human-facing output (docs/conventions.md).
 #pragma once
 
 #include <string>

@@ -2,7 +2,7 @@
 // gravity), the centreline with its parallel-transported frame, each straight's SCS, and
 // tracing of rays through the pieces near the camera.
 //
-// SCS of a piece (conventions.md): X along the axis at its start, Z toward gravity projected
+// SCS of a piece (docs/conventions.md): X along the axis at its start, Z toward gravity projected
 // perpendicular to the axis, Y = Z × X. When the axis is within kVerticalAxisLimit of gravity
 // (a vertical pipe after a 90° down/up elbow) the projection is undefined and Z is the
 // previous straight's Z parallel-transported through the bend (rotated with the tangent about

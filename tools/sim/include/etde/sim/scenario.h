@@ -23,7 +23,7 @@ enum class TeeType { kSmooth = 0, kShaft = 1 };
 inline constexpr std::string_view kTeeTypeNames[] = {"smooth", "shaft"};
 
 // One piece of the pipeline. Directions are θ = atan2(z_S, y_S) in the SCS of the pipe at the
-// piece's start (conventions.md): 0 right, +90° down, ±180° left, −90° up.
+// piece's start (docs/conventions.md): 0 right, +90° down, ±180° left, −90° up.
 struct Segment {
   SegmentKind kind = SegmentKind::kStraight;
   double length_m = 6.0;             // straight: length; tee: length of the run piece

@@ -1,7 +1,7 @@
 // The ToF pipeline simulator's library API (issue "ToF pipeline simulator"): renders organized
 // camera-frame frames along a scenario's pipeline, with per-frame ground truth in the
-// definitions of conventions.md. Deterministic for a given seed: frame k's noise depends only on
-// (seed, k), so any frame can be rendered alone, in any order, in any process.
+// definitions of docs/conventions.md. Deterministic for a given seed: frame k's noise depends only
+// on (seed, k), so any frame can be rendered alone, in any order, in any process.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,7 +24,7 @@ class PipelineGeometry;  // etde/sim/pipeline_geometry.h
 
 enum class FeatureKind : std::uint8_t { kElbow = 0, kTee = 1 };
 
-// One elbow or tee, in the SCS of the straight pipe the camera is in (conventions.md).
+// One elbow or tee, in the SCS of the straight pipe the camera is in (docs/conventions.md).
 struct FeatureTruth {
   FeatureKind kind = FeatureKind::kElbow;
   int segment_index = 0;       // index of the feature in the scenario's segment list

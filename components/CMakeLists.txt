@@ -1,5 +1,5 @@
 # Thin executables: DDS in, core call, DDS out. etde_dds: what they share (options, QoS table,
-# participant, health, signals, core <-> wire conversions).
+# participant, health and its JSON, signals, core <-> wire conversions).
 find_package(CycloneDDS REQUIRED)
 add_library(etde_dds
   common/src/qos.cc
@@ -7,6 +7,7 @@ add_library(etde_dds
   common/src/signals.cc
   common/src/options.cc
   common/src/health.cc
+  common/src/health_json.cc
   common/src/convert.cc
   common/src/reader_waitset.cc
   common/src/report_assembler.cc
@@ -16,7 +17,7 @@ add_library(etde_dds
 )
 target_include_directories(etde_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
 target_link_libraries(etde_dds PUBLIC etde_idl CycloneDDS::ddsc etde_core etde_io
-                      PRIVATE CLI11::CLI11 etde_warnings)
+                      nlohmann_json::nlohmann_json PRIVATE CLI11::CLI11 etde_warnings)
 
 # One thin executable per process of the paper's split (§5, Fig. 14) plus ingest and monitor.
 function(etde_component name source)

@@ -19,6 +19,8 @@
 
 #include "etde/dds/clock.h"
 #include "etde/dds/convert.h"
+#include "etde/dds/health.h"
+#include "etde/dds/health_json.h"
 #include "etde/dds/options.h"
 #include "etde/dds/participant.h"
 #include "etde/dds/qos.h"
@@ -43,20 +45,6 @@ struct MonitorOptions {
   double idle_exit_s = 0;
   bool require_detections = false;
 };
-
-const char* StateName(etde_msg_ComponentState s) {
-  switch (s) {
-    case etde_msg_STATE_STARTING:
-      return "starting";
-    case etde_msg_STATE_RUNNING:
-      return "running";
-    case etde_msg_STATE_DEGRADED:
-      return "DEGRADED";
-    case etde_msg_STATE_STOPPING:
-      return "stopping";
-  }
-  return "?";
-}
 
 std::string Fmt(const char* format, double v) {
   char buf[64];
@@ -249,17 +237,27 @@ void DrawScreen(const std::optional<etde::FrameReport>& last, double latency_ms,
   const std::size_t first = detections.size() > 8 ? detections.size() - 8 : 0;
   for (std::size_t i = first; i < detections.size(); ++i)
     std::printf("  %s\n", detections[i].c_str());
-  std::printf("\n%-8s %-9s %7s %8s %8s %8s %6s %6s %6s %6s %5s  %s\n", "comp", "state", "rate",
-              "p50 ms", "p99 ms", "max ms", "dlmiss", "lvlost", "drop", "reject", "late", "detail");
+  // "qos refused": peers refused for incompatible QoS, requested/offered, and the last policy.
+  std::printf("\n%-8s %-9s %7s %8s %8s %8s %6s %6s %6s %6s %5s %-20s %s\n", "comp", "state", "rate",
+              "p50 ms", "p99 ms", "max ms", "dlmiss", "lvlost", "drop", "reject", "late",
+              "qos refused", "detail");
   for (const auto& [name, c] : components) {
     const etde_msg_Health& h = c.health;
-    std::printf(
-        "%-8s %-9s %7.1f %8.2f %8.2f %8.2f %6llu %6llu %6llu %6llu %5llu  %s\n", name.c_str(),
-        StateName(h.state), h.frame_rate_hz, h.processing_p50_s * 1e3, h.processing_p99_s * 1e3,
-        h.processing_max_s * 1e3, static_cast<unsigned long long>(h.deadline_missed),
-        static_cast<unsigned long long>(h.liveliness_lost),
-        static_cast<unsigned long long>(h.dropped), static_cast<unsigned long long>(h.rejected),
-        static_cast<unsigned long long>(h.late), h.detail);
+    char refused[64] = "-";
+    if (h.requested_incompatible_qos + h.offered_incompatible_qos > 0) {
+      std::snprintf(refused, sizeof refused, "%llu/%llu %s",
+                    static_cast<unsigned long long>(h.requested_incompatible_qos),
+                    static_cast<unsigned long long>(h.offered_incompatible_qos),
+                    std::string(QosPolicyName(h.last_incompatible_policy)).c_str());
+    }
+    std::printf("%-8s %-9s %7.1f %8.2f %8.2f %8.2f %6llu %6llu %6llu %6llu %5llu %-20s %s\n",
+                name.c_str(), std::string(StateName(h.state)).c_str(), h.frame_rate_hz,
+                h.processing_p50_s * 1e3, h.processing_p99_s * 1e3, h.processing_max_s * 1e3,
+                static_cast<unsigned long long>(h.deadline_missed),
+                static_cast<unsigned long long>(h.liveliness_lost),
+                static_cast<unsigned long long>(h.dropped),
+                static_cast<unsigned long long>(h.rejected),
+                static_cast<unsigned long long>(h.late), refused, h.detail);
   }
   std::fflush(stdout);
 }
@@ -282,6 +280,8 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
   Participant participant(common.Domain(), FramePeriod(params));
   const dds_entity_t report_reader = participant.CreateReader(Topic::kReport);
   const dds_entity_t health_reader = participant.CreateReader(Topic::kHealth);
+  // The monitor's own health: reports taken, and peers its readers refused (incompatible QoS).
+  HealthReporter own_health(participant, "monitor");
   ReaderWaitSet waitset(participant.handle(), {report_reader, health_reader});
   if (!plain) std::printf("\033[?25l");  // hide the cursor while redrawing
 
@@ -304,6 +304,7 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
     const std::int64_t now = MonotonicNs();
     while (TakeNext(report_reader, &report_msg, info)) {
       if (!info.valid_data) continue;
+      const std::int64_t t0 = MonotonicNs();
       const etde::FrameReport r = ReportFromWire(report_msg);
       ++received;
       if (r.degraded) ++degraded;
@@ -344,24 +345,24 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
       }
       reports[r.frame_index] = r;
       last = r;
+      own_health.RecordProcessing(static_cast<double>(MonotonicNs() - t0) * 1e-9);
     }
     while (TakeNext(health_reader, &health_msg, info)) {
       if (!info.valid_data) continue;
       ComponentView& c = components[health_msg.component];
-      if (c.received_ns == 0 || c.health.state != health_msg.state) {
-        events.Write({{"event", "health"},
-                      {"component", std::string(health_msg.component)},
-                      {"state", StateName(health_msg.state)},
-                      {"detail", std::string(health_msg.detail)},
-                      {"deadline_missed", health_msg.deadline_missed},
-                      {"liveliness_lost", health_msg.liveliness_lost},
-                      {"dropped", health_msg.dropped},
-                      {"rejected", health_msg.rejected}},
-                     plain);
+      // An event per state change, and per peer refused for incompatible QoS (which need not
+      // change the state: a component already DEGRADED stays so).
+      if (c.received_ns == 0 || c.health.state != health_msg.state ||
+          c.health.requested_incompatible_qos != health_msg.requested_incompatible_qos ||
+          c.health.offered_incompatible_qos != health_msg.offered_incompatible_qos) {
+        Json e = {{"event", "health"}};
+        e.update(HealthToJson(health_msg));
+        events.Write(e, plain);
       }
       c.health = health_msg;
       c.received_ns = now;
     }
+    own_health.Poll();
     if (!plain && now - last_draw_ns > 250000000) {
       DrawScreen(last, latency_ms, detections, components, received, degraded);
       last_draw_ns = now;
@@ -385,6 +386,7 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
     DrawScreen(last, latency_ms, detections, components, received, degraded);
     std::printf("\033[?25h");
   }
+  own_health.PublishStopping();
   dds_sample_free(&report_msg, &etde_msg_FrameReport_desc, DDS_FREE_CONTENTS);
   bool all_detected = true;
   if (!o.truth.empty()) all_detected = PrintSummary(reports, ReadTruth(o.truth));

@@ -19,7 +19,8 @@ void CopyString(char* dst, std::size_t size, const std::string& src) {
 }  // namespace
 
 HealthReporter::HealthReporter(Participant& participant, std::string component)
-    : writer_(participant.CreateWriter(Topic::kHealth)),
+    : participant_(participant),
+      writer_(participant.CreateWriter(Topic::kHealth)),
       component_(std::move(component)),
       window_start_ns_(MonotonicNs()) {
   Publish(MonotonicNs());
@@ -40,7 +41,34 @@ void HealthReporter::ReportProblem(const std::string& detail) {
   problem_until_ns_ = MonotonicNs() + kProblemHoldNs;
 }
 
+void HealthReporter::PollIncompatibleQos() {
+  for (const Participant::Endpoint& e : participant_.endpoints()) {
+    std::uint32_t change = 0;
+    std::uint32_t policy = 0;
+    if (e.is_reader) {
+      dds_requested_incompatible_qos_status_t st;
+      if (dds_get_requested_incompatible_qos_status(e.entity, &st) != 0) continue;
+      change = st.total_count_change > 0 ? static_cast<std::uint32_t>(st.total_count_change) : 0;
+      counters_.requested_incompatible_qos += change;
+      policy = st.last_policy_id;
+    } else {
+      dds_offered_incompatible_qos_status_t st;
+      if (dds_get_offered_incompatible_qos_status(e.entity, &st) != 0) continue;
+      change = st.total_count_change > 0 ? static_cast<std::uint32_t>(st.total_count_change) : 0;
+      counters_.offered_incompatible_qos += change;
+      policy = st.last_policy_id;
+    }
+    if (change == 0) continue;
+    counters_.last_incompatible_policy = static_cast<std::int32_t>(policy);
+    last_refusal_ = std::string(QosOf(e.topic).name) +
+                    (e.is_reader ? " reader refused a writer" : " writer refused a reader") +
+                    ": incompatible " + std::string(QosPolicyName(static_cast<int>(policy)));
+    ReportProblem(last_refusal_);
+  }
+}
+
 void HealthReporter::Poll() {
+  PollIncompatibleQos();
   for (Watched& w : watched_) {
     if (w.is_reader) {
       dds_requested_deadline_missed_status_t dl;
@@ -124,6 +152,11 @@ void HealthReporter::Publish(std::int64_t now_ns) {
     case etde_msg_STATE_STOPPING:
       detail = "stopping";
       break;
+  }
+  // A refused pair stays unmatched for as long as both exist, so the reason stays in the detail
+  // after the state has gone back: "waiting for input" alone would hide it.
+  if (!last_refusal_.empty() && state_ != etde_msg_STATE_DEGRADED) {
+    detail += "; last QoS refusal: " + last_refusal_;
   }
   CopyString(msg_.detail, sizeof msg_.detail, detail);
   const double window_s = std::max(1e-9, static_cast<double>(now_ns - window_start_ns_) * 1e-9);

@@ -71,14 +71,18 @@ dds_entity_t Participant::CreateReader(Topic topic) {
   dds_qos_t* qos = MakeQos(topic, frame_period_s_);
   const dds_entity_t r = dds_create_reader(participant_, TopicOf(topic), qos, nullptr);
   dds_delete_qos(qos);
-  return Check(r, "creating a reader for " + std::string(QosOf(topic).name));
+  Check(r, "creating a reader for " + std::string(QosOf(topic).name));
+  endpoints_.push_back({r, topic, true});
+  return r;
 }
 
 dds_entity_t Participant::CreateWriter(Topic topic) {
   dds_qos_t* qos = MakeQos(topic, frame_period_s_);
   const dds_entity_t w = dds_create_writer(participant_, TopicOf(topic), qos, nullptr);
   dds_delete_qos(qos);
-  return Check(w, "creating a writer for " + std::string(QosOf(topic).name));
+  Check(w, "creating a writer for " + std::string(QosOf(topic).name));
+  endpoints_.push_back({w, topic, false});
+  return w;
 }
 
 bool WaitForReaders(dds_entity_t writer, int count, double timeout_s) {

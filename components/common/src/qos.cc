@@ -52,4 +52,62 @@ void PrintQosTable(double frame_period_s) {
   }
 }
 
+std::string_view QosPolicyName(int policy_id) {
+  switch (static_cast<dds_qos_policy_id_t>(policy_id)) {
+    case DDS_INVALID_QOS_POLICY_ID:
+      return "NONE";
+    case DDS_USERDATA_QOS_POLICY_ID:
+      return "USER_DATA";
+    case DDS_DURABILITY_QOS_POLICY_ID:
+      return "DURABILITY";
+    case DDS_PRESENTATION_QOS_POLICY_ID:
+      return "PRESENTATION";
+    case DDS_DEADLINE_QOS_POLICY_ID:
+      return "DEADLINE";
+    case DDS_LATENCYBUDGET_QOS_POLICY_ID:
+      return "LATENCY_BUDGET";
+    case DDS_OWNERSHIP_QOS_POLICY_ID:
+      return "OWNERSHIP";
+    case DDS_OWNERSHIPSTRENGTH_QOS_POLICY_ID:
+      return "OWNERSHIP_STRENGTH";
+    case DDS_LIVELINESS_QOS_POLICY_ID:
+      return "LIVELINESS";
+    case DDS_TIMEBASEDFILTER_QOS_POLICY_ID:
+      return "TIME_BASED_FILTER";
+    case DDS_PARTITION_QOS_POLICY_ID:
+      return "PARTITION";
+    case DDS_RELIABILITY_QOS_POLICY_ID:
+      return "RELIABILITY";
+    case DDS_DESTINATIONORDER_QOS_POLICY_ID:
+      return "DESTINATION_ORDER";
+    case DDS_HISTORY_QOS_POLICY_ID:
+      return "HISTORY";
+    case DDS_RESOURCELIMITS_QOS_POLICY_ID:
+      return "RESOURCE_LIMITS";
+    case DDS_ENTITYFACTORY_QOS_POLICY_ID:
+      return "ENTITY_FACTORY";
+    case DDS_WRITERDATALIFECYCLE_QOS_POLICY_ID:
+      return "WRITER_DATA_LIFECYCLE";
+    case DDS_READERDATALIFECYCLE_QOS_POLICY_ID:
+      return "READER_DATA_LIFECYCLE";
+    case DDS_TOPICDATA_QOS_POLICY_ID:
+      return "TOPIC_DATA";
+    case DDS_GROUPDATA_QOS_POLICY_ID:
+      return "GROUP_DATA";
+    case DDS_TRANSPORTPRIORITY_QOS_POLICY_ID:
+      return "TRANSPORT_PRIORITY";
+    case DDS_LIFESPAN_QOS_POLICY_ID:
+      return "LIFESPAN";
+    case DDS_DURABILITYSERVICE_QOS_POLICY_ID:
+      return "DURABILITY_SERVICE";
+    case DDS_PROPERTY_QOS_POLICY_ID:
+      return "PROPERTY";
+    case DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID:
+      return "TYPE_CONSISTENCY_ENFORCEMENT";
+    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID:
+      return "DATA_REPRESENTATION";
+  }
+  return "UNKNOWN";
+}
+
 }  // namespace etde::dds

@@ -1,6 +1,11 @@
 // Per-component health: processing-time percentiles, rates, deadline misses, liveliness losses,
-// dropped/rejected/late samples, and a state. Published on "etde/health" once a second and at
-// once when the state changes, so a loss shows up within one deadline, not one health period.
+// dropped/rejected/late samples, peers refused for incompatible QoS, and a state. Published on
+// "etde/health" once a second and at once when the state changes, so a loss shows up within one
+// deadline, not one health period.
+//
+// Incompatible QoS is watched on every reader and writer of the participant (not only the
+// Watch()ed ones): a third-party writer that offers less than we request (say, no deadline)
+// never matches, and without this the component would only say "waiting for input".
 #pragma once
 
 #include <dds/dds.h>
@@ -22,7 +27,7 @@ class HealthReporter {
   HealthReporter& operator=(const HealthReporter&) = delete;
 
   // Count the deadline/liveliness/lost/rejected statuses of `entity` (a reader or a writer).
-  // `label` names it in the state detail, e.g. "frames".
+  // `label` names it in the state detail, e.g. "frames". (Incompatible QoS needs no Watch.)
   void Watch(dds_entity_t entity, bool is_reader, std::string label);
 
   void RecordProcessing(double seconds);  // one item processed, taking `seconds`
@@ -49,7 +54,9 @@ class HealthReporter {
     std::uint32_t alive = 0;
   };
   void Publish(std::int64_t now_ns);
+  void PollIncompatibleQos();
 
+  const Participant& participant_;
   dds_entity_t writer_;
   std::string component_;
   std::vector<Watched> watched_;
@@ -62,6 +69,7 @@ class HealthReporter {
   std::int64_t last_publish_ns_ = 0;
   std::int64_t problem_until_ns_ = 0;
   std::string problem_;
+  std::string last_refusal_;  // the last incompatible-QoS refusal, e.g. "etde/frame reader ..."
   etde_msg_ComponentState state_ = etde_msg_STATE_STARTING;
 };
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "etde/dds/qos.h"
 
@@ -37,10 +38,20 @@ class Participant {
   dds_entity_t CreateReader(Topic topic);
   dds_entity_t CreateWriter(Topic topic);
 
+  // Every reader and writer made by CreateReader/CreateWriter, in creation order (health
+  // watches all of them for incompatible QoS, health.h).
+  struct Endpoint {
+    dds_entity_t entity;
+    Topic topic;
+    bool is_reader;
+  };
+  const std::vector<Endpoint>& endpoints() const { return endpoints_; }
+
  private:
   dds_entity_t participant_ = 0;
   double frame_period_s_;
   std::array<dds_entity_t, kNumTopics> topics_{};
+  std::vector<Endpoint> endpoints_;
 };
 
 // Blocks until `writer` has at least `count` matched readers, or `timeout_s` passes, or a stop

@@ -72,4 +72,9 @@ double DeadlineSeconds(Topic topic, double frame_period_s);
 // The table as Markdown, for --qos-table and the docs.
 void PrintQosTable(double frame_period_s);
 
+// Name of a QoS policy as Cyclone numbers them (dds_qos_policy_id_t, the number that
+// REQUESTED/OFFERED_INCOMPATIBLE_QOS report and etde/health carries), e.g. 4 -> "DEADLINE";
+// "NONE" for 0 and "UNKNOWN" for a number Cyclone does not define.
+std::string_view QosPolicyName(int policy_id);
+
 }  // namespace etde::dds

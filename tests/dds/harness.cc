@@ -103,6 +103,44 @@ TestDomain::TestDomain(const std::string& test_name) {
   setenv("ETDE_DOMAIN", std::to_string(domain).c_str(), 1);
 }
 
+std::vector<std::string> RunAndCapture(const std::string& command, const std::string& log,
+                                       int* exit_code) {
+  std::vector<std::string> lines;
+  FILE* p = popen((command + " 2>" + log).c_str(), "r");
+  if (p == nullptr) {
+    *exit_code = -1;
+    return lines;
+  }
+  char buf[1 << 16];
+  std::string line;
+  while (std::fgets(buf, sizeof buf, p) != nullptr) {
+    line += buf;
+    if (!line.empty() && line.back() == '\n') {
+      line.pop_back();
+      lines.push_back(line);
+      line.clear();
+    }
+  }
+  *exit_code = pclose(p);
+  return lines;
+}
+
+OfflineReference MakeOfflineReference(const std::string& dir, const std::string& sim_args) {
+  OfflineReference ref;
+  ref.recording = dir + "/recording";
+  const std::string sim = BinDir() + "/etde-sim " + SourceDir() +
+                          "/config/scenarios/prototype.yaml " + ref.recording + " " + sim_args;
+  if (std::system((sim + " 2>" + dir + "/sim.log").c_str()) != 0) {
+    ref.error = "'" + sim + "' failed, see " + dir + "/sim.log";
+    return ref;
+  }
+  int rc = 0;
+  ref.reports =
+      RunAndCapture(BinDir() + "/etde-offline " + ref.recording, dir + "/offline.log", &rc);
+  if (rc != 0) ref.error = "etde-offline failed, see " + dir + "/offline.log";
+  return ref;
+}
+
 std::string BinDir() {
   return ETDE_BIN_DIR;
 }
@@ -172,6 +210,18 @@ const etde_msg_Health* Observer::LatestHealth(const std::string& component) cons
     if (component == it->health.component) return &it->health;
   }
   return nullptr;
+}
+
+bool StartWorkers(ProcessGroup& procs, Observer& observer, const std::string& dir) {
+  procs.Start("etde-pose", {}, dir + "/pose.log");
+  procs.Start("etde-elbow", {}, dir + "/elbow.log");
+  procs.Start("etde-tee", {}, dir + "/tee.log");
+  return observer.PumpUntil(
+      [&] {
+        return observer.LatestHealth("pose") && observer.LatestHealth("elbow") &&
+               observer.LatestHealth("tee");
+      },
+      20.0);
 }
 
 }  // namespace etde::dds::test

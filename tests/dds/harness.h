@@ -42,6 +42,24 @@ struct TestDomain {
   explicit TestDomain(const std::string& test_name);
 };
 
+// Runs `command` through the shell (stderr to `log`) and returns its stdout lines; `exit_code`
+// gets pclose's status (0 on success).
+std::vector<std::string> RunAndCapture(const std::string& command, const std::string& log,
+                                       int* exit_code);
+
+// A recording rendered by etde-sim and what etde-offline reports for it: the reference a DDS
+// run of the same frames is compared against.
+struct OfflineReference {
+  std::string recording;             // dir/recording
+  std::vector<std::string> reports;  // etde-offline's JSON lines, one per frame
+  std::string error;                 // empty on success, else what failed and where its log is
+};
+// Runs `etde-sim prototype.yaml dir/recording <sim_args>`, then etde-offline on the result.
+OfflineReference MakeOfflineReference(const std::string& dir, const std::string& sim_args);
+// 1.8 m approaching and entering the prototype's elbow (S_E = 6.0 m) in 160 x 120 frames.
+inline constexpr const char* kElbowApproach =
+    "--from 4.4 --to 6.2 --seed 7 -q --set camera.width=160 --set camera.height=120";
+
 std::string BinDir();                          // where the component executables are
 std::string SourceDir();                       // the source tree
 std::string TempDir(const std::string& name);  // fresh, empty directory under the build tree
@@ -101,5 +119,9 @@ class Observer {
   etde_msg_FrameReport report_msg_{};
   etde_msg_Health health_msg_{};
 };
+
+// Starts etde-pose, etde-elbow and etde-tee (logs in `dir`) and waits up to 20 s until each has
+// published health; returns whether they all did.
+bool StartWorkers(ProcessGroup& procs, Observer& observer, const std::string& dir);
 
 }  // namespace etde::dds::test

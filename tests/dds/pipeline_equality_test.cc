@@ -14,57 +14,21 @@
 namespace etde::dds::test {
 namespace {
 
-// Runs `command` (stderr to `log`) and returns its stdout lines.
-std::vector<std::string> RunAndCapture(const std::string& command, const std::string& log,
-                                       int* exit_code) {
-  std::vector<std::string> lines;
-  FILE* p = popen((command + " 2>" + log).c_str(), "r");
-  if (p == nullptr) return lines;
-  char buf[1 << 16];
-  std::string line;
-  while (std::fgets(buf, sizeof buf, p) != nullptr) {
-    line += buf;
-    if (!line.empty() && line.back() == '\n') {
-      line.pop_back();
-      lines.push_back(line);
-      line.clear();
-    }
-  }
-  *exit_code = pclose(p);
-  return lines;
-}
-
 TEST(DdsPipeline, FusedReportsEqualOfflineRunner) {
   TestDomain domain("DdsPipeline.FusedReportsEqualOfflineRunner");
   const std::string dir = TempDir("dds_equality");
-  const std::string recording = dir + "/recording";
   // 1.8 m approaching and entering the prototype's elbow (S_E = 6.0 m): straight frames, the
   // elbow's detection and estimation, and the tee path's side reports. Small frames keep it fast.
-  const std::string sim = BinDir() + "/etde-sim " + SourceDir() +
-                          "/config/scenarios/prototype.yaml " + recording +
-                          " --from 4.4 --to 6.2 --seed 7 -q --set camera.width=160 "
-                          "--set camera.height=120";
-  ASSERT_EQ(std::system((sim + " 2>" + dir + "/sim.log").c_str()), 0) << sim;
-
-  int offline_rc = 0;
-  const std::vector<std::string> expected =
-      RunAndCapture(BinDir() + "/etde-offline " + recording, dir + "/offline.log", &offline_rc);
-  ASSERT_EQ(offline_rc, 0) << "etde-offline failed, see " << dir << "/offline.log";
+  const OfflineReference ref = MakeOfflineReference(dir, kElbowApproach);
+  ASSERT_EQ(ref.error, "");
+  const std::string& recording = ref.recording;
+  const std::vector<std::string>& expected = ref.reports;
   ASSERT_GT(expected.size(), 30u);
 
   Observer observer(domain.domain);
   ProcessGroup procs;
-  procs.Start("etde-pose", {}, dir + "/pose.log");
-  procs.Start("etde-elbow", {}, dir + "/elbow.log");
-  procs.Start("etde-tee", {}, dir + "/tee.log");
   // Every worker is up (its health arrived) before the first frame, so no path misses frame 0.
-  ASSERT_TRUE(observer.PumpUntil(
-      [&] {
-        return observer.LatestHealth("pose") && observer.LatestHealth("elbow") &&
-               observer.LatestHealth("tee");
-      },
-      20.0))
-      << "components did not come up; logs in " << dir;
+  ASSERT_TRUE(StartWorkers(procs, observer, dir)) << "components did not come up; logs in " << dir;
   observer.Pump(1.0);  // let their readers and writers match each other
   const pid_t camera = procs.Start("etde-camera", {"--recording", recording, "--wait-readers", "1"},
                                    dir + "/camera.log");

@@ -165,29 +165,43 @@ TEST(FastDds, SubscriberGetsReportsAndHealthEqualToOffline) {
   EXPECT_GT(elbows, 3) << "the run must exercise the elbow path";
 
   // Health: each sample Fast DDS decoded equals the one Cyclone decoded (same component and
-  // stamp), every field.
+  // stamp), every field. Health is volatile: a sample written before Cyclone's reader had
+  // matched that writer (the camera's first "starting" sample races the observer's discovery
+  // of the new participant) reached Fast DDS only, so the comparison starts, per component,
+  // at the first sample Cyclone got.
   std::map<std::pair<std::string, std::int64_t>, nlohmann::ordered_json> by_key;
+  std::map<std::string, std::int64_t> cyclone_first;
   for (const auto& h : cyclone_health.all) {
-    by_key[{h["component"].get<std::string>(), h["stamp_ns"].get<std::int64_t>()}] = h;
+    const std::string component = h["component"].get<std::string>();
+    const std::int64_t stamp = h["stamp_ns"].get<std::int64_t>();
+    by_key[{component, stamp}] = h;
+    const auto first = cyclone_first.find(component);
+    if (first == cyclone_first.end() || stamp < first->second) cyclone_first[component] = stamp;
   }
   const std::vector<std::string> fast_health = ReadLines(dir + "/fastdds_health.jsonl");
   std::set<std::string> components;
   int health_equal = 0;
+  std::size_t compared = 0;
   for (const std::string& text : fast_health) {
     const auto h = nlohmann::ordered_json::parse(text);
-    const auto it =
-        by_key.find({h["component"].get<std::string>(), h["stamp_ns"].get<std::int64_t>()});
+    const std::string component = h["component"].get<std::string>();
+    const std::int64_t stamp = h["stamp_ns"].get<std::int64_t>();
+    const auto first = cyclone_first.find(component);
+    if (first == cyclone_first.end() || stamp < first->second) continue;  // before Cyclone matched
+    const auto it = by_key.find({component, stamp});
     ASSERT_NE(it, by_key.end()) << "Cyclone never got this health sample: " << text;
     EXPECT_EQ(h, it->second);
     health_equal += h == it->second;
-    components.insert(h["component"].get<std::string>());
+    ++compared;
+    components.insert(component);
   }
   EXPECT_EQ(components, (std::set<std::string>{"camera", "elbow", "pose", "tee"}));
-  EXPECT_GE(fast_health.size(), 12u) << "a few seconds of four components' health";
+  EXPECT_GE(compared, 12u) << "a few seconds of four components' health";
   std::printf(
       "Fast DDS subscriber: %d/%zu reports equal to etde-offline (tolerance 1e-6, max |diff| "
-      "%.3g, %d elbow frames); %d/%zu health samples equal to Cyclone's, %zu components\n",
-      equal, ref.reports.size(), max_diff, elbows, health_equal, fast_health.size(),
+      "%.3g, %d elbow frames); %d/%zu health samples equal to Cyclone's (%zu received), %zu "
+      "components\n",
+      equal, ref.reports.size(), max_diff, elbows, health_equal, compared, fast_health.size(),
       components.size());
 }
 

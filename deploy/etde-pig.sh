@@ -1,18 +1,26 @@
 #!/usr/bin/env bash
-# etde-pig.sh: start this board's etde components with the boards profile; stop them all on
-# SIGINT/SIGTERM or when one exits.   etde-pig.sh BIN_DIR COMPONENT... [-- CAMERA_ARGS...]
-#   e.g. on the camera board:  etde-pig.sh /opt/etde/bin camera pose -- --recording /data/run1
-#        on the EDE/TDE board: etde-pig.sh /opt/etde/bin elbow tee
+# etde-pig.sh: start this board's etde components with the profiles etde-deploy wrote for it;
+# stop them all on SIGINT/SIGTERM or when one exits.
+#   etde-pig.sh BIN_DIR COMPONENT... [-- CAMERA_ARGS...]
+#   e.g. on the camera board:  ETDE_HOST=pig-main etde-pig.sh /opt/etde/bin camera pose tether -- --recording /data/run1
+#        on the EDE/TDE board: ETDE_HOST=pig-aux etde-pig.sh /opt/etde/bin elbow tee
+# ETDE_HOST: this host's name in deploy/hosts.yaml (default: the hostname); ETDE_PROFILES: where
+# `etde-deploy deploy/hosts.yaml --out DIR` wrote the profiles (default /etc/etde/cyclone);
+# ETDE_DOMAIN / ETDE_TETHER_DOMAIN: the networks' domains in deploy/hosts.yaml (0 and 1).
 set -euo pipefail
-HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 BIN="${1:?usage: etde-pig.sh BIN_DIR COMPONENT... [-- CAMERA_ARGS...]}"
 shift
 COMPONENTS=()
 while (($#)) && [[ "$1" != "--" ]]; do COMPONENTS+=("$1"); shift; done
 [[ "${1:-}" == "--" ]] && shift
 CAMERA_ARGS=("$@")
-export CYCLONEDDS_URI="${CYCLONEDDS_URI:-file://$HERE/cyclonedds-boards.xml}"
-export ETDE_DOMAIN="${ETDE_DOMAIN:-7}"
+HOST="${ETDE_HOST:-$(hostname)}"
+PROFILES="${ETDE_PROFILES:-/etc/etde/cyclone}"
+ONBOARD="$PROFILES/$HOST-onboard.xml"
+[[ -r "$ONBOARD" ]] || { echo "etde-pig: $ONBOARD missing: run etde-deploy deploy/hosts.yaml --out $PROFILES (ETDE_HOST=$HOST)" >&2; exit 2; }
+export CYCLONEDDS_URI="file://$ONBOARD"
+export ETDE_DOMAIN="${ETDE_DOMAIN:-0}"
+TETHER_DOMAIN="${ETDE_TETHER_DOMAIN:-1}"
 if (($(cat /proc/sys/net/core/rmem_max) < 33554432)); then
   sysctl -q -w net.core.rmem_max=67108864 || {
     echo "etde-pig: net.core.rmem_max < 32 MiB and not raisable: run as root" >&2; exit 2; }
@@ -29,6 +37,7 @@ trap 'exit 0' INT TERM
 for c in "${COMPONENTS[@]}"; do
   args=()
   [[ "$c" == camera ]] && args=("${CAMERA_ARGS[@]}")
+  [[ "$c" == tether ]] && args=(--tether-config "$PROFILES/$HOST-tether.xml" --tether-domain "$TETHER_DOMAIN")
   "${RT[@]}" "$BIN/etde-$c" "${args[@]}" &
   PIDS+=($!)
 done

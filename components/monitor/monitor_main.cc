@@ -314,7 +314,11 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
         Json j = etde::offline::ReportToJson(r);
         j["degraded"] = r.degraded;
         j["pose_held"] = r.pose_held;
+        // Camera publish -> here (CLOCK_REALTIME on both: same host, or PTP/NTP across boards).
+        j["latency_ms"] = latency_ms;
+        j["received_ns"] = RealtimeNs();
         reports_file << j.dump() << '\n';
+        reports_file.flush();  // a line per report as it arrives (others follow the file)
       }
       if (r.pipe_type != last_type) {
         Json e = {{"event", r.pipe_type == etde::PipeType::kStraight ? "feature_end" : "detected"},
@@ -405,8 +409,10 @@ int main(int argc, char** argv) {
   MonitorOptions o;
   app.add_flag("--plain", o.plain, "line mode (also when stdout is not a terminal)");
   app.add_option("--events", o.events, "write detections and state changes to FILE (JSON Lines)");
-  app.add_option("--reports", o.reports,
-                 "write every report to FILE (offline-results JSON Lines + \"degraded\")");
+  app.add_option(
+      "--reports", o.reports,
+      "write every report to FILE (offline-results JSON Lines + \"degraded\", \"pose_held\",\n"
+      "\"latency_ms\" camera publish -> receipt, \"received_ns\" CLOCK_REALTIME)");
   app.add_option("--truth", o.truth,
                  "ground truth JSON Lines (etde-camera --truth): print a summary at the end");
   app.add_flag("--require-detections", o.require_detections,

@@ -1,6 +1,7 @@
 #include "harness.h"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,15 +19,42 @@ namespace etde::dds::test {
 
 pid_t ProcessGroup::Start(const std::string& exe, const std::vector<std::string>& args,
                           const std::string& log) {
+  return StartIn("", {}, exe, args, log);
+}
+
+pid_t ProcessGroup::StartIn(const std::string& netns, const std::vector<std::string>& env,
+                            const std::string& exe, const std::vector<std::string>& args,
+                            const std::string& log) {
   const std::string path = BinDir() + "/" + exe;
   std::vector<std::string> argv_s = {path};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // The child's environment, built before the fork (no allocation after it).
+  std::vector<std::string> env_s = env;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string kv(*e);
+    const std::string key = kv.substr(0, kv.find('=') + 1);
+    bool overridden = false;
+    for (const auto& o : env) overridden = overridden || o.rfind(key, 0) == 0;
+    if (!overridden) env_s.push_back(kv);
+  }
+  std::vector<char*> envp;
+  for (auto& e : env_s) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  const int ns_fd = netns.empty() ? -1 : open(("/run/netns/" + netns).c_str(), O_RDONLY);
+  if (!netns.empty() && ns_fd < 0) {
+    std::perror(("/run/netns/" + netns).c_str());
+    return -1;
+  }
   const pid_t pid = fork();
   if (pid == 0) {
     setpgid(0, 0);  // own group: a kill reaches everything it may have started
+    if (ns_fd >= 0 && setns(ns_fd, CLONE_NEWNET) != 0) {
+      std::perror("setns");
+      _exit(127);
+    }
     // As deployed (deploy/etde@.service): real-time scheduling, so the timing the fault test
     // checks (loss within one deadline, complete again within 1 s) holds on a busy machine.
     // Without the privilege the components run as ordinary processes. (No allocation here:
@@ -38,10 +66,11 @@ pid_t ProcessGroup::Start(const std::string& exe, const std::vector<std::string>
       dup2(fd, STDERR_FILENO);
       close(fd);
     }
-    execv(path.c_str(), argv.data());
+    execve(path.c_str(), argv.data(), envp.data());
     std::perror(path.c_str());
     _exit(127);
   }
+  if (ns_fd >= 0) close(ns_fd);
   if (pid > 0) {
     setpgid(pid, pid);  // also here, so the group exists before we might signal it
     children_[pid] = true;

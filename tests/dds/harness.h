@@ -22,6 +22,11 @@ class ProcessGroup {
 
   // Starts bin_dir/`exe` with `args`; stdout and stderr go to `log`. Returns the pid.
   pid_t Start(const std::string& exe, const std::vector<std::string>& args, const std::string& log);
+  // The same inside network namespace `netns` (/run/netns/NAME, e.g. a deploy/netns-lab host),
+  // with `env` ("KEY=VALUE") added to this process's environment.
+  pid_t StartIn(const std::string& netns, const std::vector<std::string>& env,
+                const std::string& exe, const std::vector<std::string>& args,
+                const std::string& log);
   void Kill(pid_t pid, int sig);
   // Waits up to `timeout_s` for `pid` to exit; returns its exit code, or -1 on timeout, or
   // 128 + signal when it was killed.

@@ -8,7 +8,9 @@
 //   2. the raw frame hop: a 4,915,200-byte etde::msg::PointCloudFrame ping-ponged between two
 //      processes, against `ddsperf ping/pong` with the same payload size, the same Cyclone
 //      profile, rate and scheduling, in the same run, both summarised with ddsperf's own
-//      per-second statistic (SummarizeHop).
+//      per-second statistic (SummarizeHop);
+//   3. with --multihost, instead of 2: the pipeline across deploy/netns-lab's namespaces
+//      (RunMultihost), against the loopback run of 1, and the tether's bytes per second.
 // --sched (default fifo:20, as deploy/etde@.service) applies to this process before any
 // participant exists, so every component, the pong and ddsperf inherit it.
 // Prints Markdown tables on stdout; progress on stderr.
@@ -564,6 +566,155 @@ HopStats RunDdsperf(int domain, double rate, int seconds, const std::string& log
   return h;
 }
 
+// --multihost: the same pipeline split over deploy/netns-lab's namespaces with the profiles
+// etde-deploy makes from deploy/lab/hosts.yaml (pig-main: camera, pose, tether relay; pig-aux:
+// elbow, tee; surface: monitor), measured by an etde-monitor in pig-main (on-board reports) and
+// one on the surface (through the relay and the tether), with the tether's bytes per second.
+struct MultihostResult {
+  double rate = 0;
+  std::uint64_t frames = 0, onboard_reports = 0, surface_reports = 0, degraded = 0;
+  Percentiles onboard_ms, surface_ms;
+  double tether_tx_bytes_s = 0, tether_rx_bytes_s = 0, onboard_tx_bytes_s = 0;
+  std::string load;
+  std::string error;
+};
+
+// The lab of this run; removed on every way out of the function that made it.
+class BenchLab {
+ public:
+  explicit BenchLab(const std::string& logs)
+      : prefix_("etde-bench" + std::to_string(getpid()) + "-"), logs_(logs) {
+    up_ = Lab("up") == 0;
+  }
+  ~BenchLab() {
+    if (up_) Lab("down");
+  }
+  BenchLab(const BenchLab&) = delete;
+  BenchLab& operator=(const BenchLab&) = delete;
+  bool up() const { return up_; }
+  std::string Ns(const std::string& host) const { return prefix_ + host; }
+  int Lab(const std::string& args) const {
+    return std::system((std::string(ETDE_SOURCE_DIR) + "/deploy/netns-lab --prefix " + prefix_ +
+                        " " + args + " >>" + logs_ + "/lab.log 2>&1")
+                           .c_str());
+  }
+  // pig-main's transmitted (tx) or received (rx) bytes on `iface`.
+  std::uint64_t Bytes(const std::string& iface, bool tx) const {
+    Lab("bytes pig-main " + iface + " >" + logs_ + "/bytes.txt");
+    std::ifstream fresh(logs_ + "/bytes.txt");
+    std::uint64_t rx = 0, txb = 0;
+    fresh >> rx >> txb;
+    return tx ? txb : rx;
+  }
+
+ private:
+  std::string prefix_, logs_;
+  bool up_ = false;
+};
+
+// camera -> report latencies (ms) of a monitor's --reports file, past `warmup` frames.
+Percentiles MonitorLatencies(const std::string& path, std::uint64_t warmup, std::uint64_t* n,
+                             std::uint64_t* degraded) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<double> v;
+  const std::regex frame_re(R"("frame":([0-9]+))"), lat_re(R"("latency_ms":([-0-9.e+]+))");
+  while (std::getline(in, line)) {
+    std::smatch f, l;
+    if (!std::regex_search(line, f, frame_re) || !std::regex_search(line, l, lat_re)) continue;
+    ++*n;
+    if (std::stoull(f[1]) < warmup) continue;
+    if (degraded != nullptr) *degraded += line.find("\"degraded\":true") != std::string::npos;
+    v.push_back(std::stod(l[1]));
+  }
+  return Summarize(v);
+}
+
+MultihostResult RunMultihost(int domain, double rate, std::uint64_t frames, double warmup_s,
+                             const std::string& logs, const std::string& scenario) {
+  MultihostResult res;
+  res.rate = rate;
+  res.frames = frames;
+  if (geteuid() != 0) {
+    res.error = "--multihost needs root (network namespaces)";
+    return res;
+  }
+  const std::string profiles = logs + "/profiles";
+  if (std::system((g_bin_dir + "/etde-deploy " + ETDE_SOURCE_DIR + "/deploy/lab/hosts.yaml --out " +
+                   profiles + " >" + logs + "/deploy.log 2>&1")
+                      .c_str()) != 0) {
+    res.error = "etde-deploy failed, see " + logs + "/deploy.log";
+    return res;
+  }
+  BenchLab lab(logs);
+  if (!lab.up()) {
+    res.error = "netns-lab up failed, see " + logs + "/lab.log";
+    return res;
+  }
+  const int tether_domain = domain == 230 ? 229 : domain + 1;
+  const std::string rate_set = "camera.rate_hz=" + std::to_string(rate);
+  std::vector<Child> children;
+  // Each child through `ip netns exec` (it execs the command: the pid and group are the
+  // component's, and it inherits our scheduling).
+  const auto start = [&](const std::string& host, const std::string& network,
+                         const std::string& exe, std::vector<std::string> args) {
+    const int d = network == "tether" ? tether_domain : domain;
+    std::vector<std::string> argv = {
+        "netns",           "exec",  lab.Ns(host), g_bin_dir + "/" + exe, "--domain",
+        std::to_string(d), "--set", rate_set};
+    argv.insert(argv.end(), args.begin(), args.end());
+    children.push_back(
+        Spawn("/usr/sbin/ip", argv, logs + "/mh-" + host + "-" + exe + ".log",
+              {"CYCLONEDDS_URI=file://" + profiles + "/" + host + "-" + network + ".xml"}));
+  };
+  const std::string onboard_json = logs + "/mh-onboard-reports.jsonl";
+  const std::string surface_json = logs + "/mh-surface-reports.jsonl";
+  start("pig-aux", "onboard", "etde-elbow", {});
+  start("pig-aux", "onboard", "etde-tee", {});
+  start("pig-main", "onboard", "etde-pose", {});
+  start("pig-main", "onboard", "etde-tether",
+        {"--tether-config", profiles + "/pig-main-tether.xml", "--tether-domain",
+         std::to_string(tether_domain)});
+  start("pig-main", "onboard", "etde-monitor", {"--plain", "--reports", onboard_json});
+  start("surface", "tether", "etde-monitor", {"--plain", "--reports", surface_json});
+  std::this_thread::sleep_for(std::chrono::milliseconds(4000));  // discovery over both links
+  const std::uint64_t tx0 = lab.Bytes("tether0", true), rx0 = lab.Bytes("tether0", false);
+  const std::uint64_t ob0 = lab.Bytes("onboard0", true);
+  MachineLoad load;
+  const std::int64_t t0 = MonotonicNs();
+  start("pig-main", "onboard", "etde-camera",
+        {"--scenario", scenario, "--from", "4.6", "--preload", "64", "--rate", std::to_string(rate),
+         "--count", std::to_string(frames), "--wait-readers", "1"});
+  Child camera = children.back();
+  int status = 0;
+  const double budget_s = static_cast<double>(frames) / rate + 120.0;
+  while (waitpid(camera.pid, &status, WNOHANG) == 0 &&
+         static_cast<double>(MonotonicNs() - t0) * 1e-9 < budget_s && !StopRequested()) {
+    load.Sample();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // the last reports
+  const double wall = static_cast<double>(MonotonicNs() - t0) * 1e-9;
+  const std::uint64_t tx1 = lab.Bytes("tether0", true), rx1 = lab.Bytes("tether0", false);
+  const std::uint64_t ob1 = lab.Bytes("onboard0", true);
+  for (auto& c : children) {
+    if (c.pid == camera.pid) c.pid = -1;  // reaped above (or still running: stopped below)
+  }
+  if (waitpid(camera.pid, &status, WNOHANG) == 0) children.push_back(camera);
+  children.erase(
+      std::remove_if(children.begin(), children.end(), [](const Child& c) { return c.pid < 0; }),
+      children.end());
+  Stop(children);
+  res.tether_tx_bytes_s = static_cast<double>(tx1 - tx0) / wall;
+  res.tether_rx_bytes_s = static_cast<double>(rx1 - rx0) / wall;
+  res.onboard_tx_bytes_s = static_cast<double>(ob1 - ob0) / wall;
+  const auto warmup = static_cast<std::uint64_t>(std::lround(warmup_s * rate));
+  res.onboard_ms = MonitorLatencies(onboard_json, warmup, &res.onboard_reports, &res.degraded);
+  res.surface_ms = MonitorLatencies(surface_json, warmup, &res.surface_reports, nullptr);
+  res.load = load.Describe();
+  return res;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -593,6 +744,11 @@ int main(int argc, char** argv) {
                "every process keeps glibc's default malloc settings (ETDE_GLIBC_MALLOC=1: no "
                "RetainFreedMemory/PrefaultHeap, no tunables for ddsperf), to measure their effect");
   app.add_flag("--skip-pipeline", skip_pipeline, "only the frame hop against ddsperf");
+  bool multihost = false;
+  app.add_flag("--multihost", multihost,
+               "also run the pipeline across deploy/netns-lab's namespaces (root; pig-main: "
+               "camera, pose, relay; pig-aux: elbow, tee; surface: monitor) at each rate and "
+               "print it against loopback with the tether's bytes per second; no frame hop");
   app.add_option("--domain", domain, "DDS domain id (default: random)");
   app.add_flag("--pong", pong, "internal: the echo side of the frame hop");
   try {
@@ -636,6 +792,55 @@ int main(int argc, char** argv) {
             RunPipeline(domain, rates[i], frames[i], warmup_s, logs,
                         std::string(ETDE_SOURCE_DIR) + "/config/scenarios/prototype.yaml"));
       }
+    }
+    if (multihost) {
+      std::vector<MultihostResult> mh;
+      for (std::size_t i = 0; i < rates.size(); ++i) {
+        std::fprintf(stderr, "pipeline across namespaces at %.0f Hz, %llu frames...\n", rates[i],
+                     static_cast<unsigned long long>(frames[i]));
+        mh.push_back(
+            RunMultihost(domain, rates[i], frames[i], warmup_s, logs,
+                         std::string(ETDE_SOURCE_DIR) + "/config/scenarios/prototype.yaml"));
+        if (!mh.back().error.empty()) throw std::runtime_error(mh.back().error);
+      }
+      std::printf(
+          "\n## etde-dds-bench --multihost (640x480 frames, scheduling %s; first %.1f s of "
+          "frames left out)\n\n"
+          "loopback: every component on `lo`, reports taken by the bench itself; across "
+          "namespaces: deploy/lab/hosts.yaml, reports recorded by etde-monitor in pig-main "
+          "(on-board) and on the surface (through etde-tether and the tether).\n\n",
+          sched_note.c_str(), warmup_s);
+      std::printf(
+          "| rate | path | frames | reports | degraded | camera->report p50 / p99 / max ms | "
+          "tether bytes/s pig-main->surface / back | on-board bytes/s pig-main->pig-aux | load "
+          "avg min / mean / max |\n|---|---|---|---|---|---|---|---|---|\n");
+      for (std::size_t i = 0; i < rates.size(); ++i) {
+        if (i < results.size()) {
+          const auto& r = results[i];
+          std::printf(
+              "| %.0f Hz | loopback | %llu | %llu | %llu | %.2f / %.2f / %.2f | - | - | %s |\n",
+              r.rate, static_cast<unsigned long long>(r.frames),
+              static_cast<unsigned long long>(r.reports),
+              static_cast<unsigned long long>(r.degraded), r.latency_ms.p50, r.latency_ms.p99,
+              r.latency_ms.max, r.load.c_str());
+        }
+        const auto& m = mh[i];
+        std::printf(
+            "| %.0f Hz | across namespaces, on-board | %llu | %llu | %llu | %.2f / %.2f / %.2f | "
+            "%.0f / %.0f | %.0f | %s |\n",
+            m.rate, static_cast<unsigned long long>(m.frames),
+            static_cast<unsigned long long>(m.onboard_reports),
+            static_cast<unsigned long long>(m.degraded), m.onboard_ms.p50, m.onboard_ms.p99,
+            m.onboard_ms.max, m.tether_tx_bytes_s, m.tether_rx_bytes_s, m.onboard_tx_bytes_s,
+            m.load.c_str());
+        std::printf(
+            "| %.0f Hz | across namespaces, surface | %llu | %llu | - | %.2f / %.2f / %.2f "
+            "| | | |\n",
+            m.rate, static_cast<unsigned long long>(m.frames),
+            static_cast<unsigned long long>(m.surface_reports), m.surface_ms.p50, m.surface_ms.p99,
+            m.surface_ms.max);
+      }
+      return 0;
     }
     const double hop_rate = 30.0;
     std::fprintf(stderr, "frame hop (etde PointCloudFrame ping-pong, 30 Hz)...\n");

@@ -71,9 +71,13 @@ int ApplySchedulingErrno(const Scheduling& s, pid_t pid) {
                               &param);
       break;
     }
-    case Scheduling::Policy::kNice:
-      rc = setpriority(PRIO_PROCESS, static_cast<id_t>(pid), s.value);
+    case Scheduling::Policy::kNice: {
+      // Ordinary scheduling, also for a process that inherited a real-time policy.
+      sched_param param{};
+      rc = sched_setscheduler(pid, SCHED_OTHER, &param);
+      if (rc == 0) rc = setpriority(PRIO_PROCESS, static_cast<id_t>(pid), s.value);
       break;
+    } break;
   }
   return rc == 0 ? 0 : errno;
 }

@@ -23,7 +23,8 @@ struct Scheduling {
   int value = 0;  // real-time priority 1..99 (fifo, rr) or nice -20..19
 };
 
-// "none", "fifo:PRIO", "rr:PRIO" or "nice:N"; throws io::ConfigError on anything else.
+// "none", "fifo:PRIO", "rr:PRIO" or "nice:N" (SCHED_OTHER at nice N, also when a real-time
+// policy was inherited); throws io::ConfigError on anything else.
 Scheduling ParseScheduling(std::string_view spec);
 std::string ToString(const Scheduling& s);
 

@@ -600,10 +600,17 @@ class BenchLab {
   }
   // pig-main's transmitted (tx) or received (rx) bytes on `iface`.
   std::uint64_t Bytes(const std::string& iface, bool tx) const {
-    Lab("bytes pig-main " + iface + " >" + logs_ + "/bytes.txt");
-    std::ifstream fresh(logs_ + "/bytes.txt");
+    const std::string cmd = std::string(ETDE_SOURCE_DIR) + "/deploy/netns-lab --prefix " + prefix_ +
+                            " bytes pig-main " + iface + " 2>>" + logs_ + "/lab.log";
     std::uint64_t rx = 0, txb = 0;
-    fresh >> rx >> txb;
+    if (FILE* p = popen(cmd.c_str(), "r")) {
+      unsigned long long a = 0, b = 0;
+      if (std::fscanf(p, "%llu %llu", &a, &b) == 2) {
+        rx = a;
+        txb = b;
+      }
+      pclose(p);
+    }
     return tx ? txb : rx;
   }
 

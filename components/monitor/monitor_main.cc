@@ -1,5 +1,6 @@
-// etde-monitor: the surface station. Subscribes to the fused reports and every component's
-// health; shows a live terminal view (pipe type, features and their parameters, health of each
+// etde-monitor: the surface station. Subscribes to the fused reports, the tracked features and
+// every component's health; shows a live terminal view (pipe type, features and their
+// parameters, each tracked feature's distance to go and parameters ± σ, health of each
 // component), writes detections and state changes as JSON Lines (--events) and every report in
 // the offline-results format (--reports). With --truth (the camera's ground truth) it ends with
 // a summary: each feature, the distance before its start at which it was first detected, and
@@ -61,6 +62,21 @@ std::string DescribeEstimate(const char* name, const Estimate& e) {
   return std::string(name) + ": theta " + Opt(e.theta, "%7.1f°", 180.0 / M_PI) + "  radius " +
          Opt(e.radius, "%.3f m") + "  distance " + Opt(e.distance, "%.3f m") + "  length " +
          Opt(e.length, "%.3f m");
+}
+
+// A tracked value as "v ± σ" in human units, or a dash.
+std::string PlusMinus(const etde::TrackedValue& v, const char* format, double scale = 1.0) {
+  if (!v.known) return "—";
+  return Fmt(format, v.value * scale) + " ± " + Fmt(format, v.sigma * scale);
+}
+
+// One line per track: distance to go (to S_E / O_T) and the fused parameters with σ.
+std::string DescribeTrack(const etde::FeatureTrack& t) {
+  return "#" + std::to_string(t.id) + " " + std::string(etde::ToString(t.kind)) + " (" +
+         std::string(etde::ToString(t.status)) + ", " + std::to_string(t.detections) +
+         " det.): to go " + PlusMinus(t.distance, "%.3f") + " m  theta " +
+         PlusMinus(t.theta, "%.1f", 180.0 / M_PI) + "°  radius " + PlusMinus(t.radius, "%.3f") +
+         " m  length " + PlusMinus(t.length, "%.3f") + " m";
 }
 
 class EventLog {
@@ -207,6 +223,7 @@ struct ComponentView {
 };
 
 void DrawScreen(const std::optional<etde::FrameReport>& last, double latency_ms,
+                const std::optional<etde::FeatureTracks>& tracks,
                 const std::vector<std::string>& detections,
                 const std::map<std::string, ComponentView>& components, std::uint64_t received,
                 std::uint64_t degraded) {
@@ -233,6 +250,10 @@ void DrawScreen(const std::optional<etde::FrameReport>& last, double latency_ms,
   } else {
     std::printf("waiting for reports...\n");
   }
+  std::printf("\ntracked features (etde/feature):\n");
+  if (!tracks || tracks->count == 0) std::printf("  none\n");
+  for (int i = 0; tracks && i < tracks->count; ++i)
+    std::printf("  %s\n", DescribeTrack(tracks->tracks[static_cast<std::size_t>(i)]).c_str());
   std::printf("\ndetections:\n");
   const std::size_t first = detections.size() > 8 ? detections.size() - 8 : 0;
   for (std::size_t i = first; i < detections.size(); ++i)
@@ -280,13 +301,17 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
   Participant participant(common.Domain(), FramePeriod(params));
   const dds_entity_t report_reader = participant.CreateReader(Topic::kReport);
   const dds_entity_t health_reader = participant.CreateReader(Topic::kHealth);
+  const dds_entity_t feature_reader = participant.CreateReader(Topic::kFeature);
   // The monitor's own health: reports taken, and peers its readers refused (incompatible QoS).
   HealthReporter own_health(participant, "monitor");
-  ReaderWaitSet waitset(participant.handle(), {report_reader, health_reader});
+  ReaderWaitSet waitset(participant.handle(), {report_reader, health_reader, feature_reader});
   if (!plain) std::printf("\033[?25l");  // hide the cursor while redrawing
 
   etde_msg_FrameReport report_msg{};
   etde_msg_Health health_msg{};
+  etde_msg_FeatureTracks feature_msg{};
+  std::optional<etde::FeatureTracks> tracks;  // the latest
+  std::map<std::uint32_t, etde::TrackStatus> track_status;  // for the track events
   dds_sample_info_t info;
   std::map<std::uint64_t, etde::FrameReport> reports;  // kept for the summary
   std::map<std::string, ComponentView> components;
@@ -351,6 +376,23 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
       last = r;
       own_health.RecordProcessing(static_cast<double>(MonotonicNs() - t0) * 1e-9);
     }
+    while (TakeNext(feature_reader, &feature_msg, info)) {
+      if (!info.valid_data) continue;
+      tracks = TracksFromWire(feature_msg);
+      // An event when a track opens, is confirmed or closes.
+      for (int i = 0; i < tracks->count; ++i) {
+        const etde::FeatureTrack& t = tracks->tracks[static_cast<std::size_t>(i)];
+        const auto it = track_status.find(t.id);
+        if (it != track_status.end() && it->second == t.status) continue;
+        track_status[t.id] = t.status;
+        Json e = {{"event", "track"},
+                  {"frame", tracks->frame_index},
+                  {"odometer_m", tracks->odometer_m}};
+        e["track"] = etde::offline::TracksToJson(*tracks)[static_cast<std::size_t>(i)];
+        events.Write(e, plain);
+        if (t.status == etde::TrackStatus::kClosed) track_status.erase(t.id);
+      }
+    }
     while (TakeNext(health_reader, &health_msg, info)) {
       if (!info.valid_data) continue;
       ComponentView& c = components[health_msg.component];
@@ -368,14 +410,17 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
     }
     own_health.Poll();
     if (!plain && now - last_draw_ns > 250000000) {
-      DrawScreen(last, latency_ms, detections, components, received, degraded);
+      DrawScreen(last, latency_ms, tracks, detections, components, received, degraded);
       last_draw_ns = now;
     } else if (plain && now - last_status_ns > 1000000000) {
-      std::printf("status reports=%llu degraded=%llu last_frame=%lld type=%s latency_ms=%.1f\n",
-                  static_cast<unsigned long long>(received),
-                  static_cast<unsigned long long>(degraded),
-                  last ? static_cast<long long>(last->frame_index) : -1LL,
-                  last ? std::string(etde::ToString(last->pipe_type)).c_str() : "-", latency_ms);
+      std::printf(
+          "status reports=%llu degraded=%llu last_frame=%lld type=%s latency_ms=%.1f tracks=%d\n",
+          static_cast<unsigned long long>(received), static_cast<unsigned long long>(degraded),
+          last ? static_cast<long long>(last->frame_index) : -1LL,
+          last ? std::string(etde::ToString(last->pipe_type)).c_str() : "-", latency_ms,
+          tracks ? tracks->count : 0);
+      for (int i = 0; tracks && i < tracks->count; ++i)
+        std::printf("track %s\n", DescribeTrack(tracks->tracks[static_cast<std::size_t>(i)]).c_str());
       std::fflush(stdout);
       last_status_ns = now;
     }
@@ -387,11 +432,12 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
     }
   }
   if (!plain) {
-    DrawScreen(last, latency_ms, detections, components, received, degraded);
+    DrawScreen(last, latency_ms, tracks, detections, components, received, degraded);
     std::printf("\033[?25h");
   }
   own_health.PublishStopping();
   dds_sample_free(&report_msg, &etde_msg_FrameReport_desc, DDS_FREE_CONTENTS);
+  dds_sample_free(&feature_msg, &etde_msg_FeatureTracks_desc, DDS_FREE_CONTENTS);
   bool all_detected = true;
   if (!o.truth.empty()) all_detected = PrintSummary(reports, ReadTruth(o.truth));
   std::fflush(stdout);
@@ -402,7 +448,8 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "etde-monitor: surface station. Live view of etde/report and etde/health; events as\n"
+      "etde-monitor: surface station. Live view of etde/report, etde/feature (tracked features:\n"
+      "distance to go, parameters ± σ) and etde/health; events as\n"
       "JSON Lines; with --truth a detection summary against ground truth."};
   CommonOptions common;
   AddCommonOptions(app, common);

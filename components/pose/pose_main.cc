@@ -3,7 +3,8 @@
 // on frame k it sends k's work to EDE and TDE and collects frame k-1's results, never blocking
 // on them. Each frame's fused report goes out as soon as both results are in; a result still
 // missing when the next frame's work is sent is declared missing and the report is marked
-// degraded (report_assembler.h gives the exact rule).
+// degraded (report_assembler.h gives the exact rule). Every report also goes through the feature
+// tracker (feature_tracker.h), whose tracks are published on etde/feature after the report.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
@@ -18,6 +19,7 @@
 #include "etde/dds/report_assembler.h"
 #include "etde/dds/signals.h"
 #include "etde/feature_aware_pose.h"
+#include "etde/feature_tracker.h"
 #include "etde/io/errors.h"
 #include "etde/partition.h"
 
@@ -26,20 +28,35 @@ namespace {
 using namespace etde::dds;
 
 struct Writers {
-  dds_entity_t pose, elbow_work, tee_work, report;
+  dds_entity_t pose, elbow_work, tee_work, report, feature;
+};
+
+// The feature tracker and its wire sample (allocated once).
+struct Tracking {
+  explicit Tracking(const etde::Params& params) : tracker(params) {}
+  etde::FeatureTracker tracker;
+  WireTrackStorage storage{};
+  etde_msg_FeatureTracks msg{};
 };
 
 // Publishes every report that is complete or expired, in frame order, and feeds each to the
-// pose step's range policy (which needs every fused report, in frame order, like EtdePipeline).
+// pose step's range policy (which needs every fused report, in frame order, like EtdePipeline)
+// and to the feature tracker, whose tracks go out on etde/feature right after the report.
 void PublishReady(ReportAssembler& assembler, const Writers& writers, HealthReporter& health,
-                  etde::FeatureAwarePoseEstimator& pose_estimator, etde_msg_FrameReport& msg) {
+                  etde::FeatureAwarePoseEstimator& pose_estimator, Tracking& tracking,
+                  etde_msg_FrameReport& msg) {
   while (auto ready = assembler.Pop()) {
     pose_estimator.Observe(ready->report);
+    const etde::FeatureTracks& tracks = tracking.tracker.Update(ready->report);
     ReportToWire(ready->report, msg);
     msg.has_stamp = ready->has_stamp;
     msg.publish_ns = ready->publish_ns;
     msg.report_ns = RealtimeNs();
     Check(dds_write(writers.report, &msg), "publishing a frame report");
+    TracksToWire(tracks, tracking.storage, tracking.msg);
+    tracking.msg.stamp_ns = ready->report.stamp_ns;
+    tracking.msg.report_ns = msg.report_ns;
+    Check(dds_write(writers.feature, &tracking.msg), "publishing the feature tracks");
     if (ready->report.degraded) {
       health.CountDegradedReport();
       std::string missing = ready->elbow_missing && ready->tee_missing ? "EDE and TDE"
@@ -80,16 +97,19 @@ int RunPose(const CommonOptions& options) {
   const dds_entity_t tee_reader = participant.CreateReader(Topic::kTeeEstimate);
   const Writers writers{
       participant.CreateWriter(Topic::kPose), participant.CreateWriter(Topic::kElbowWork),
-      participant.CreateWriter(Topic::kTeeWork), participant.CreateWriter(Topic::kReport)};
+      participant.CreateWriter(Topic::kTeeWork), participant.CreateWriter(Topic::kReport),
+      participant.CreateWriter(Topic::kFeature)};
   HealthReporter health(participant, "pose");
   health.Watch(frame_reader, true, "frames");
   health.Watch(elbow_reader, true, "EDE estimates");
   health.Watch(tee_reader, true, "TDE estimates");
   health.Watch(writers.report, false, "reports");
+  health.Watch(writers.feature, false, "feature tracks");
   ReaderWaitSet waitset(participant.handle(), {frame_reader, elbow_reader, tee_reader});
 
   // Everything the loop touches is allocated here (core: no allocation per frame).
   etde::FeatureAwarePoseEstimator pose_estimator(params);
+  Tracking tracking(params);
   etde::EtdePartitioner partitioner(params);
   etde::ElbowWorkItem elbow_item;
   etde::TeeWorkItem tee_item;
@@ -113,7 +133,7 @@ int RunPose(const CommonOptions& options) {
   while (!StopRequested()) {
     waitset.Wait(DDS_MSECS(20));
     CollectResults(elbow_reader, tee_reader, assembler, health, elbow_msg, tee_msg);
-    PublishReady(assembler, writers, health, pose_estimator, report_msg);
+    PublishReady(assembler, writers, health, pose_estimator, tracking, report_msg);
 
     while (TakeNext(frame_reader, &frame_msg, info)) {
       if (!info.valid_data) continue;
@@ -129,6 +149,7 @@ int RunPose(const CommonOptions& options) {
       }
       if (have_last && frame_msg.frame_index <= last_index) {
         pose_estimator.Reset();  // the stream restarted (camera looped or was restarted)
+        tracking.tracker.Reset();
       }
       have_last = true;
       last_index = frame_msg.frame_index;
@@ -139,7 +160,7 @@ int RunPose(const CommonOptions& options) {
       // fused and published before frame k's pose, whose range depends on the reports so far.
       CollectResults(elbow_reader, tee_reader, assembler, health, elbow_msg, tee_msg);
       assembler.ExpireBefore(frame.meta.index);
-      PublishReady(assembler, writers, health, pose_estimator, report_msg);
+      PublishReady(assembler, writers, health, pose_estimator, tracking, report_msg);
 
       const etde::PoseResult& pose = pose_estimator.Estimate(frame);  // §4.1, feature-aware
       pose_msg.frame_index = frame.meta.index;
@@ -166,7 +187,7 @@ int RunPose(const CommonOptions& options) {
 
     // No next frame (camera stopped or stalled): give results two frame periods at most.
     assembler.ExpireOpenedBefore(MonotonicNs() - give_up_ns);
-    PublishReady(assembler, writers, health, pose_estimator, report_msg);
+    PublishReady(assembler, writers, health, pose_estimator, tracking, report_msg);
     health.Poll();
   }
 
@@ -183,7 +204,7 @@ int main(int argc, char** argv) {
       "etde-pose: the ETDE process (§5, Fig. 14) over DDS: pose and pipe estimation (§4.1),\n"
       "partition into elbow/tee work items, and fusion of EDE/TDE results into reports.\n"
       "Reads etde/frame, etde/estimate/{elbow,tee}; publishes etde/pose, etde/work/{elbow,tee},\n"
-      "etde/report and etde/health."};
+      "etde/report, etde/feature (tracked features) and etde/health."};
   CommonOptions options;
   AddCommonOptions(app, options);
   if (const int rc = ParseCommandLine(app, argc, argv); rc >= 0) return rc;

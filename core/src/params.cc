@@ -4,6 +4,22 @@
 
 namespace etde {
 
+// Calibrated by tools/eval/calibrate_tracker.py on config/eval/tracker_training.yaml (step 1:
+// a, b, c on the training frames ≥ 0.5 m before the feature; step 2: the floors for 95 % 2σ
+// coverage of the tracked errors at 0.8–1.2 m; docs/results.md "Feature tracker"). A floor of 0:
+// the tracked errors there are within 2σ without one. Order: {a, b, c, floor}.
+TrackerParams::TrackerParams()
+    : odometry_sigma_per_m(0.01),
+      pose_rms_ref_m(0.01),
+      elbow_theta{DegToRad(0.3014), 0.0, DegToRad(0.00985), DegToRad(0.08329)},
+      elbow_radius{0.004224, 0.0, 0.001845, 0.0},
+      elbow_distance{0.001418, 0.0, 0.0005027, 0.0},
+      elbow_length{0.000114, 0.0, 0.02718, 0.005536},
+      tee_theta{DegToRad(0.08848), DegToRad(0.329), DegToRad(0.02428), DegToRad(0.1895)},
+      tee_radius{0.003236, 0.0, 0.003414, 0.002583},
+      tee_distance{0.003129, 0.0, 0.001628, 0.00267},
+      tee_length{0.003236, 0.0, 0.003414, 0.002583} {}
+
 namespace {
 
 void Visit(CameraParams& p, ParamVisitor& v) {
@@ -94,6 +110,57 @@ void Visit(TeeParams& p, ParamVisitor& v) {
          "outer outliers this near bands.etde_far_m mean the branch is cut off: unknown");
 }
 
+// One SigmaModel as four keys: NAME_sigma, NAME_sigma_per_m, NAME_sigma_edge, NAME_floor (with `unit` appended,
+// or as angles in degrees when `angle`).
+void VisitSigma(std::string_view name, SigmaModel& m, bool angle, std::string_view unit,
+                ParamVisitor& v) {
+  const std::string base(name);
+  if (angle) {
+    v.AngleDeg(base + "_sigma_deg", m.sigma, 0.0, 90.0, "per-frame σ at distance 0");
+    v.AngleDeg(base + "_sigma_per_m_deg", m.sigma_per_m, 0.0, 90.0, "per-frame σ growth per m");
+    v.AngleDeg(base + "_sigma_edge_deg", m.sigma_edge, 0.0, 90.0,
+               "per-frame σ growth with 1 m / (visible extent + 0.05 m)");
+    v.AngleDeg(base + "_floor_deg", m.floor, 0.0, 90.0, "σ fusion does not average out");
+    return;
+  }
+  const std::string suffix = unit == "m" ? "_m" : "_rel";
+  v.Real(base + "_sigma" + suffix, m.sigma, 0.0, 10.0, unit, "per-frame σ at distance 0");
+  v.Real(base + "_sigma_per_m" + suffix, m.sigma_per_m, 0.0, 10.0, unit,
+         "per-frame σ growth per metre of distance");
+  v.Real(base + "_sigma_edge" + suffix, m.sigma_edge, 0.0, 10.0, unit,
+         "per-frame σ growth with 1 m / (visible extent + 0.05 m)");
+  v.Real(base + "_floor" + suffix, m.floor, 0.0, 10.0, unit, "σ fusion does not average out");
+}
+
+void Visit(TrackerParams& p, ParamVisitor& v) {
+  v.Flag("enabled", p.enabled, "track detected elbows and tees (fused parameters with σ)");
+  v.Real("gate_sigma", p.gate_sigma, 0.5, 100.0, "σ", "χ² gates (association, fusion) at this");
+  v.Integer("max_rejections", p.max_rejections, 1, 1000,
+            "a parameter gated out this often in a row restarts from the newest measurement");
+  v.Integer("confirm_detections", p.confirm_detections, 1, 1000,
+            "detections before a track is confirmed");
+  v.Real("tentative_timeout_m", p.tentative_timeout_m, 0.0, 100.0, "m",
+         "a tentative track not detected over this odometer distance is dropped");
+  v.Real("lost_after_m", p.lost_after_m, 0.0, 1000.0, "m",
+         "a confirmed track with unknown distance is closed after this without a detection");
+  v.Real("close_margin_m", p.close_margin_m, 0.0, 100.0, "m",
+         "a track is closed when its distance is below -(length + this)");
+  v.Real("min_update_distance_m", p.min_update_distance_m, -10.0, 10.0, "m",
+         "detections nearer than this belong to the track but are not fused");
+  v.Real("odometry_sigma_per_m", p.odometry_sigma_per_m, 0.0, 1.0, "m",
+         "odometer random walk: distance variance grows by this squared per metre");
+  v.Real("pose_rms_ref_m", p.pose_rms_ref_m, 1e-6, 1.0, "m",
+         "evidence factor sqrt(1 + (pose rms residual / this)^2) on every per-frame σ");
+  VisitSigma("elbow_theta", p.elbow_theta, true, "", v);
+  VisitSigma("elbow_radius", p.elbow_radius, false, "", v);
+  VisitSigma("elbow_distance", p.elbow_distance, false, "m", v);
+  VisitSigma("elbow_length", p.elbow_length, false, "", v);
+  VisitSigma("tee_theta", p.tee_theta, true, "", v);
+  VisitSigma("tee_radius", p.tee_radius, false, "", v);
+  VisitSigma("tee_distance", p.tee_distance, false, "m", v);
+  VisitSigma("tee_length", p.tee_length, false, "", v);
+}
+
 template <typename Section>
 void VisitSection(std::string_view name, Section& section, ParamVisitor& v) {
   v.BeginSection(name);
@@ -116,6 +183,7 @@ void VisitParams(Params& params, ParamVisitor& v) {
   VisitSection("detection", params.detection, v);
   VisitSection("elbow", params.elbow, v);
   VisitSection("tee", params.tee, v);
+  VisitSection("tracker", params.tracker, v);
 }
 
 std::string CheckParamsConsistency(const Params& p) {

@@ -3,7 +3,7 @@
 namespace etde {
 
 EtdePipeline::EtdePipeline(const Params& params)
-    : pose_(params), partitioner_(params), elbow_(params), tee_(params) {
+    : pose_(params), partitioner_(params), elbow_(params), tee_(params), tracker_(params) {
   partitioner_.ReserveWorkItems(elbow_item_, tee_item_);
 }
 
@@ -22,6 +22,7 @@ const FrameReport& EtdePipeline::Process(const Frame& frame) {
   report_.pipe_type = Classify(&elbow, &tee);  // §4.2: the elbow has priority
   report_.degraded = false;
   pose_.Observe(report_);
+  tracker_.Update(report_);  // as etde-pose does with every fused report
   return report_;
 }
 

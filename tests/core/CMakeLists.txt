@@ -14,5 +14,7 @@ etde_add_test(test_core_partition SOURCES partition_test.cc
   LIBS etde_core etde_test_feature_clouds LABELS core)
 etde_add_test(test_core_pipeline SOURCES pipeline_test.cc
   LIBS etde_core etde_test_feature_clouds etde_test_alloc_counter LABELS core)
+etde_add_test(test_core_feature_tracker SOURCES feature_tracker_test.cc
+  LIBS etde_core etde_test_alloc_counter LABELS core)
 etde_add_test(test_core_pose_range_policy SOURCES pose_range_policy_test.cc
   LIBS etde_core etde_test_alloc_counter LABELS core)

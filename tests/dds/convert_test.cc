@@ -130,6 +130,59 @@ TEST(Convert, ReportRoundTrip) {
   EXPECT_EQ(back.pose.pose.yaw, -0.01);
 }
 
+TEST(Convert, TracksRoundTripBorrowingTheStorage) {
+  FeatureTracks tracks;
+  tracks.frame_index = 41;
+  tracks.odometer_m = 5.25;
+  tracks.count = 2;
+  FeatureTrack& a = tracks.tracks[0];
+  a.id = 7;
+  a.kind = TrackKind::kElbow;
+  a.status = TrackStatus::kClosed;
+  a.first_seen_odometer_m = 3.5;
+  a.last_seen_odometer_m = 5.0;
+  a.detections = 12;
+  a.theta = {true, -0.25, 0.003, 11, 1};
+  a.distance = {true, -1.3, 0.004, 10, 0};
+  FeatureTrack& b = tracks.tracks[1];
+  b.id = 8;
+  b.kind = TrackKind::kTee;
+  b.status = TrackStatus::kTentative;
+  b.detections = 1;
+  b.radius = {true, 0.15, 0.002, 1, 0};
+  WireTrackStorage storage{};
+  etde_msg_FeatureTracks msg{};
+  TracksToWire(tracks, storage, msg);
+  EXPECT_EQ(msg.tracks._buffer, storage.data());  // borrowed, not allocated
+  EXPECT_FALSE(msg.tracks._release);
+  EXPECT_EQ(msg.tracks._length, 2u);
+  EXPECT_EQ(msg.tracks._maximum, static_cast<std::uint32_t>(kMaxTracks));
+  EXPECT_EQ(msg.tracks._buffer[0].length.known, false);
+  EXPECT_EQ(msg.tracks._buffer[0].length.estimate, 0.0);  // unknown: 0 on the wire
+  const FeatureTracks back = TracksFromWire(msg);
+  EXPECT_EQ(back.frame_index, 41u);
+  EXPECT_EQ(back.odometer_m, 5.25);
+  ASSERT_EQ(back.count, 2);
+  EXPECT_EQ(back.tracks[0].id, 7u);
+  EXPECT_EQ(back.tracks[0].kind, TrackKind::kElbow);
+  EXPECT_EQ(back.tracks[0].status, TrackStatus::kClosed);
+  EXPECT_EQ(back.tracks[0].first_seen_odometer_m, 3.5);
+  EXPECT_EQ(back.tracks[0].last_seen_odometer_m, 5.0);
+  EXPECT_EQ(back.tracks[0].detections, 12);
+  EXPECT_EQ(back.tracks[0].theta.value, -0.25);
+  EXPECT_EQ(back.tracks[0].theta.sigma, 0.003);
+  EXPECT_EQ(back.tracks[0].theta.fused, 11);
+  EXPECT_EQ(back.tracks[0].theta.rejected, 1);
+  EXPECT_EQ(back.tracks[0].distance.value, -1.3);
+  EXPECT_FALSE(back.tracks[0].radius.known);
+  EXPECT_EQ(back.tracks[1].kind, TrackKind::kTee);
+  EXPECT_EQ(back.tracks[1].status, TrackStatus::kTentative);
+  EXPECT_EQ(back.tracks[1].radius.value, 0.15);
+  // A sample claiming more tracks than the bound is cut to kMaxTracks.
+  msg.tracks._length = 100;
+  EXPECT_EQ(TracksFromWire(msg).count, kMaxTracks);
+}
+
 TEST(Convert, WorkItemRoundTrip) {
   ScsCloud cloud(4);
   cloud.Push({1, 2, 3, 4});

@@ -196,9 +196,12 @@ namespace etde::dds::test {
 Observer::Observer(int domain, double frame_period_s)
     : participant_(domain, frame_period_s),
       report_reader_(participant_.CreateReader(Topic::kReport)),
-      health_reader_(participant_.CreateReader(Topic::kHealth)) {}
+      health_reader_(participant_.CreateReader(Topic::kHealth)),
+      feature_reader_(participant_.CreateReader(Topic::kFeature)) {}
 
-Observer::~Observer() = default;
+Observer::~Observer() {
+  dds_sample_free(&feature_msg_, &etde_msg_FeatureTracks_desc, DDS_FREE_CONTENTS);
+}
 
 std::int64_t Observer::Now() {
   return MonotonicNs();
@@ -218,6 +221,10 @@ void Observer::Pump(double seconds) {
     while (TakeNext(health_reader_, &health_msg_, info)) {
       any = true;
       if (info.valid_data) health.push_back({health_msg_, Now()});
+    }
+    while (TakeNext(feature_reader_, &feature_msg_, info)) {
+      any = true;
+      if (info.valid_data) features.push_back(TracksFromWire(feature_msg_));
     }
     if (!any && Now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   } while (Now() < until);

@@ -64,6 +64,10 @@ OfflineReference MakeOfflineReference(const std::string& dir, const std::string&
 // 1.8 m approaching and entering the prototype's elbow (S_E = 6.0 m) in 160 x 120 frames.
 inline constexpr const char* kElbowApproach =
     "--from 4.4 --to 6.2 --seed 7 -q --set camera.width=160 --set camera.height=120";
+// The same approach, then through the elbow (1.5D 90°: E_E at 7.2 m) into the following
+// straight, past the point where the elbow's track closes.
+inline constexpr const char* kThroughElbow =
+    "--from 4.4 --to 7.8 --seed 7 -q --set camera.width=160 --set camera.height=120";
 
 std::string BinDir();                          // where the component executables are
 std::string SourceDir();                       // the source tree
@@ -76,6 +80,7 @@ std::string TempDir(const std::string& name);  // fresh, empty directory under t
 
 #include "etde/dds/participant.h"
 #include "etde/estimates.h"
+#include "etde/feature_tracker.h"
 #include "etde_msgs.h"
 
 namespace etde::dds::test {
@@ -116,6 +121,7 @@ class Observer {
   Participant& participant() { return participant_; }
   std::vector<Report> reports;
   std::vector<HealthSample> health;
+  std::vector<FeatureTracks> features;  // etde/feature, in arrival order
 
  private:
   Participant participant_;
@@ -123,6 +129,8 @@ class Observer {
   dds_entity_t health_reader_;
   etde_msg_FrameReport report_msg_{};
   etde_msg_Health health_msg_{};
+  dds_entity_t feature_reader_;
+  etde_msg_FeatureTracks feature_msg_{};
 };
 
 // Starts etde-pose, etde-elbow and etde-tee (logs in `dir`) and waits up to 20 s until each has

@@ -1,9 +1,11 @@
 // The whole multi-process pipeline (camera replaying an etde-sim recording -> etde-pose ->
-// etde-elbow + etde-tee -> reports) gives the same numbers as etde-offline on the same frames.
+// etde-elbow + etde-tee -> reports and tracked features) gives the same numbers as etde-offline
+// on the same frames, through an elbow: its approach, inside, and the straight after it.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -17,9 +19,10 @@ namespace {
 TEST(DdsPipeline, FusedReportsEqualOfflineRunner) {
   TestDomain domain("DdsPipeline.FusedReportsEqualOfflineRunner");
   const std::string dir = TempDir("dds_equality");
-  // 1.8 m approaching and entering the prototype's elbow (S_E = 6.0 m): straight frames, the
-  // elbow's detection and estimation, and the tee path's side reports. Small frames keep it fast.
-  const OfflineReference ref = MakeOfflineReference(dir, kElbowApproach);
+  // 1.6 m approaching the prototype's elbow (S_E = 6.0 m), through it and 0.6 m beyond: straight
+  // frames, the elbow's detection, estimation and track (opened, confirmed, closed), the frames
+  // inside the bend and the tee path's side reports. Small frames keep it fast.
+  const OfflineReference ref = MakeOfflineReference(dir, kThroughElbow);
   ASSERT_EQ(ref.error, "");
   const std::string& recording = ref.recording;
   const std::vector<std::string>& expected = ref.reports;
@@ -39,12 +42,21 @@ TEST(DdsPipeline, FusedReportsEqualOfflineRunner) {
       << dir;
   EXPECT_EQ(procs.Wait(camera, 10.0), 0);
 
+  // Each report's tracks follow it on etde/feature.
+  ASSERT_TRUE(observer.PumpUntil([&] { return observer.features.size() >= expected.size(); }, 10.0))
+      << "got " << observer.features.size() << " feature samples for " << expected.size()
+      << " reports; logs in " << dir;
+  std::map<std::uint64_t, const FeatureTracks*> tracks_of;
+  for (const FeatureTracks& t : observer.features) tracks_of[t.frame_index] = &t;
+
   std::ofstream got(dir + "/dds_reports.jsonl");
   for (std::size_t i = 0; i < expected.size(); ++i) {
     const FrameReport& r = observer.reports[i].report;
     EXPECT_FALSE(r.degraded) << "frame " << r.frame_index << " lost a path result (elbow "
                              << r.elbow.has_value() << ", tee " << r.tee.has_value() << ")";
-    const auto dds_json = nlohmann::json::parse(offline::ReportToJsonLine(r));
+    const auto t = tracks_of.find(r.frame_index);
+    ASSERT_NE(t, tracks_of.end()) << "no etde/feature sample for frame " << r.frame_index;
+    const auto dds_json = nlohmann::json::parse(offline::ReportToJsonLine(r, *t->second));
     got << dds_json.dump() << '\n';
     const auto offline_json = nlohmann::json::parse(expected[i]);
     EXPECT_EQ(offline::CompareReportJson(offline_json, dds_json, 1e-6), "") << "frame " << i;
@@ -53,9 +65,18 @@ TEST(DdsPipeline, FusedReportsEqualOfflineRunner) {
     EXPECT_EQ(h->late, 0u) << "results that came after their frame was declared missing";
   }
   // The run must exercise the feature paths, or equality would say little.
-  int elbows = 0;
-  for (const auto& line : expected) elbows += nlohmann::json::parse(line)["pipe_type"] == "elbow";
+  int elbows = 0, confirmed = 0, closed = 0;
+  for (const auto& line : expected) {
+    const auto j = nlohmann::json::parse(line);
+    elbows += j["pipe_type"] == "elbow";
+    for (const auto& track : j["tracks"]) {
+      confirmed += track["status"] == "confirmed";
+      closed += track["status"] == "closed";
+    }
+  }
   EXPECT_GT(elbows, 3);
+  EXPECT_GT(confirmed, 3) << "the elbow's track must be confirmed over several frames";
+  EXPECT_GE(closed, 1) << "the elbow's track must close after the bend";
 }
 
 }  // namespace

@@ -54,10 +54,13 @@ def resolve(schema, node):
 
 
 def object_branch(schema, node):
-    """The object alternative of a property (itself, or its oneOf/anyOf object branch)."""
+    """The object alternative of a property (itself, its oneOf/anyOf object branch, or the items
+    of an array of objects: `tracks.id` names the key of every element)."""
     node = resolve(schema, node)
     if node.get("type") == "object":
         return node
+    if node.get("type") == "array" and "items" in node:
+        return object_branch(schema, node["items"])
     for alt in node.get("oneOf", []) + node.get("anyOf", []):
         alt = resolve(schema, alt)
         if alt.get("type") == "object":
@@ -87,6 +90,8 @@ def check_objects_closed(schema, node, where):
             fail(f"{where}: additionalProperties must be false")
         for key, sub in node.get("properties", {}).items():
             check_objects_closed(schema, sub, f"{where}.{key}")
+    if node.get("type") == "array" and "items" in node:
+        check_objects_closed(schema, node["items"], f"{where}[]")
     for alt in node.get("oneOf", []) + node.get("anyOf", []):
         if "$ref" in alt:
             check_objects_closed(schema, alt, where)
@@ -164,6 +169,17 @@ def mutations(lines_by_type):
     mutate("feature key missing", elbow, lambda j: j["elbow"].pop("length_m"))
     mutate("extra feature key", tee, lambda j: j["tee"].update(branch="right"))
     mutate("distance_m as text", elbow, lambda j: j["elbow"].update(distance_m="1.5"))
+    mutate("tracks missing", straight, lambda j: j.pop("tracks"))
+    mutate("tracks not an array", straight, lambda j: j.update(tracks={}))
+    # A line with a track: the last one seen (every frame after the first detection has one).
+    tracked = copy.deepcopy(next(l for l in (tee, elbow) if l["tracks"]))
+    mutate("a track with an unknown status", tracked,
+           lambda j: j["tracks"][0].update(status="lost"))
+    mutate("a track with an unknown kind", tracked, lambda j: j["tracks"][0].update(kind="bend"))
+    mutate("a track id 0", tracked, lambda j: j["tracks"][0].update(id=0))
+    mutate("a track key missing", tracked, lambda j: j["tracks"][0].pop("distance_sigma_m"))
+    mutate("an extra track key", tracked, lambda j: j["tracks"][0].update(score=1))
+    mutate("a negative sigma", tracked, lambda j: j["tracks"][0].update(theta_sigma_deg=-1.0))
     return out
 
 
@@ -192,13 +208,14 @@ def main():
     if missing or extra or len(doc_keys) != len(set(doc_keys)):
         fail(f"docs/conventions.md and the schema list different keys: not in the document "
              f"{missing}, not in the schema {extra}, document {doc_keys}")
-    for prefix in ("", "pose.", "elbow.", "tee."):
+    for prefix in ("", "pose.", "elbow.", "tee.", "tracks."):
         if ordered(doc_keys, prefix) != ordered(keys, prefix):
             fail(f"keys of '{prefix or '(root)'}' in a different order: document "
                  f"{ordered(doc_keys, prefix)}, schema {ordered(keys, prefix)}")
     top_order = ordered(keys, "")
     pose_order = ordered(keys, "pose.")
     feature_order = ordered(keys, "elbow.")
+    track_order = ordered(keys, "tracks.")
     if feature_order != ordered(keys, "tee."):
         fail("elbow and tee objects must have the same keys")
     if not FAILURES:
@@ -243,6 +260,9 @@ def main():
         for kind in ("elbow", "tee"):
             if isinstance(line.get(kind), dict) and list(line[kind]) != feature_order:
                 fail(f"line {number}: {kind} keys {list(line[kind])}, expected {feature_order}")
+        for track in line.get("tracks") or []:
+            if isinstance(track, dict) and list(track) != track_order:
+                fail(f"line {number}: track keys {list(track)}, expected {track_order}")
         if number <= len(indices) and line.get("frame") != indices[number - 1]:
             fail(f"line {number}: frame {line.get('frame')}, frames.csv row says "
                  f"{indices[number - 1]}")
@@ -258,6 +278,8 @@ def main():
             fail(f"no '{kind}' line: the recording does not exercise the schema's {kind} branch")
         elif kind != "straight" and by_type[kind][0] == 0:
             fail(f"no '{kind}' line with an estimate")
+    if not any(json.loads(raw).get("tracks") for raw in lines):
+        fail("no line with a track: the schema's track items are not exercised")
     if not any(json.loads(raw)["pose"]["d_max"] is None for raw in lines):
         fail("no line with a failed pose fit: the schema's null-pose branch is not exercised")
     if FAILURES:

@@ -110,7 +110,7 @@ TEST_F(OfflineCli, PrintsOneConventionObjectPerFrameEqualToTheInProcessPipeline)
     std::vector<std::string> keys;
     for (const auto& [key, value] : j.items()) keys.push_back(key);
     EXPECT_EQ(keys, (std::vector<std::string>{"frame", "odometer_m", "pipe_type", "pose", "elbow",
-                                              "tee"}));
+                                              "tee", "tracks"}));
     EXPECT_EQ(j["frame"], 3 * i + 5);  // frame order, the recording's indices
     EXPECT_DOUBLE_EQ(j["odometer_m"].get<double>(), reader.meta(i).odometer_m);
     const std::string type = j["pipe_type"];
@@ -120,8 +120,9 @@ TEST_F(OfflineCli, PrintsOneConventionObjectPerFrameEqualToTheInProcessPipeline)
     EXPECT_EQ(j["pose"].size(), 7u);
 
     reader.Read(i, frame);
+    const etde::FrameReport& report = pipeline.Process(frame);
     const nlohmann::json expected =
-        nlohmann::json::parse(etde::offline::ReportToJsonLine(pipeline.Process(frame)));
+        nlohmann::json::parse(etde::offline::ReportToJsonLine(report, pipeline.tracks()));
     EXPECT_EQ(etde::offline::CompareReportJson(nlohmann::json::parse(lines[i]), expected, 1e-9),
               "");
   }

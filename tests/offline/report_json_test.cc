@@ -161,6 +161,58 @@ TEST(ReportJson, NumbersReadBackToTheSameDouble) {
   EXPECT_NEAR(j["pose"]["roll_deg"].get<double>(), RadToDeg(0.123456789012345678), 1e-13);
 }
 
+TEST(ReportJson, TracksFollowTheFrameKeysWithValueAndSigmaInConventionUnits) {
+  FeatureTracks tracks;
+  tracks.count = 2;
+  FeatureTrack& a = tracks.tracks[0];
+  a.id = 3;
+  a.kind = TrackKind::kElbow;
+  a.status = TrackStatus::kConfirmed;
+  a.first_seen_odometer_m = 4.25;
+  a.detections = 7;
+  a.theta = {true, -std::numbers::pi, DegToRad(0.5), 7, 0};  // −180° is written as 180°
+  a.radius = {true, 0.76, 0.02, 6, 1};
+  a.distance = {true, 1.25, 0.015, 7, 0};
+  FeatureTrack& b = tracks.tracks[1];
+  b.id = 4;
+  b.kind = TrackKind::kTee;
+  b.status = TrackStatus::kTentative;
+  b.detections = 1;
+  const auto j = nlohmann::ordered_json::parse(ReportToJsonLine(StraightReport(), tracks));
+  EXPECT_EQ(Keys(j), (std::vector<std::string>{"frame", "odometer_m", "pipe_type", "pose", "elbow",
+                                               "tee", "tracks"}));
+  // The keys before "tracks" are exactly the per-frame JSON.
+  auto without = j;
+  without.erase("tracks");
+  EXPECT_EQ(without.dump(), ReportToJsonLine(StraightReport()));
+  ASSERT_EQ(j["tracks"].size(), 2u);
+  const auto& t = j["tracks"][0];
+  EXPECT_EQ(Keys(t), (std::vector<std::string>{
+                         "id", "kind", "status", "first_seen_odometer_m", "detections",
+                         "theta_deg", "theta_sigma_deg", "radius_m", "radius_sigma_m",
+                         "distance_m", "distance_sigma_m", "length_m", "length_sigma_m"}));
+  EXPECT_EQ(t["id"], 3);
+  EXPECT_EQ(t["kind"], "elbow");
+  EXPECT_EQ(t["status"], "confirmed");
+  EXPECT_EQ(t["first_seen_odometer_m"].get<double>(), 4.25);
+  EXPECT_EQ(t["detections"], 7);
+  EXPECT_DOUBLE_EQ(t["theta_deg"].get<double>(), 180.0);
+  EXPECT_NEAR(t["theta_sigma_deg"].get<double>(), 0.5, 1e-12);
+  EXPECT_EQ(t["radius_m"].get<double>(), 0.76);
+  EXPECT_EQ(t["radius_sigma_m"].get<double>(), 0.02);
+  EXPECT_EQ(t["distance_m"].get<double>(), 1.25);
+  EXPECT_EQ(t["distance_sigma_m"].get<double>(), 0.015);
+  EXPECT_TRUE(t["length_m"].is_null());
+  EXPECT_TRUE(t["length_sigma_m"].is_null());
+  const auto& u = j["tracks"][1];
+  EXPECT_EQ(u["kind"], "tee");
+  EXPECT_EQ(u["status"], "tentative");
+  for (const char* key : {"theta_deg", "theta_sigma_deg", "radius_m", "distance_sigma_m"})
+    EXPECT_TRUE(u[key].is_null()) << key;
+  tracks.count = 0;
+  EXPECT_TRUE(ReportToJson(StraightReport(), tracks)["tracks"].empty());
+}
+
 TEST(CompareReportJson, ToleranceNullnessAndKeys) {
   FrameReport r = StraightReport();
   r.pipe_type = PipeType::kElbow;

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "etde/elbow_estimator.h"
+#include "etde/feature_tracker.h"
 #include "etde/partition.h"
 #include "etde/pipeline.h"
 #include "etde/pose_estimator.h"
@@ -184,6 +185,26 @@ BENCHMARK(BM_StageTee)
     ->ArgName("Np")
     ->Arg(8)
     ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(7)
+    ->ReportAggregatesOnly(true);
+
+// The feature tracker alone (FeatureTracker::Update), fed the pipeline's reports of the same
+// frames with the odometer advancing 0.1 m per frame (part of BM_Pipeline's time).
+void BM_StageTracker(benchmark::State& state) {
+  const Params params = WithSkip(8);
+  EtdePipeline pipeline(params);
+  std::vector<FrameReport> reports;
+  for (const Frame& f : Frames()) reports.push_back(pipeline.Process(f));
+  FeatureTracker tracker(params);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    FrameReport& r = reports[k % reports.size()];
+    r.odometer_m = 0.1 * static_cast<double>(k++);
+    benchmark::DoNotOptimize(&tracker.Update(r));
+  }
+}
+BENCHMARK(BM_StageTracker)
     ->Unit(benchmark::kMicrosecond)
     ->Repetitions(7)
     ->ReportAggregatesOnly(true);

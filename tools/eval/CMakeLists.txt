@@ -4,6 +4,7 @@ add_library(etde_eval
   src/plots.cc
   src/suite.cc
   src/summary.cc
+  src/tracked.cc
 )
 target_include_directories(etde_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(etde_eval PUBLIC etde_core etde_io nlohmann_json::nlohmann_json

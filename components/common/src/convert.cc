@@ -1,5 +1,6 @@
 #include "etde/dds/convert.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -218,6 +219,82 @@ FrameReport ReportFromWire(const etde_msg_FrameReport& msg) {
   if (msg.tee_present) r.tee = TeeFromWire(msg.tee);
   r.degraded = msg.degraded;
   return r;
+}
+
+namespace {
+
+etde_msg_TrackedValue ValueToWire(const TrackedValue& v) {
+  etde_msg_TrackedValue w{};
+  w.known = v.known;
+  w.estimate = v.known ? v.value : 0.0;
+  w.sigma = v.known ? v.sigma : 0.0;
+  w.fused = v.fused;
+  w.rejected = v.rejected;
+  return w;
+}
+
+TrackedValue ValueFromWire(const etde_msg_TrackedValue& w) {
+  TrackedValue v;
+  v.known = w.known;
+  if (w.known) {
+    v.value = w.estimate;
+    v.sigma = w.sigma;
+  }
+  v.fused = w.fused;
+  v.rejected = w.rejected;
+  return v;
+}
+
+}  // namespace
+
+void TracksToWire(const FeatureTracks& tracks, WireTrackStorage& storage,
+                  etde_msg_FeatureTracks& msg) {
+  msg.frame_index = tracks.frame_index;
+  msg.odometer_m = tracks.odometer_m;
+  const int n = std::clamp(tracks.count, 0, kMaxTracks);
+  for (int i = 0; i < n; ++i) {
+    const FeatureTrack& t = tracks.tracks[static_cast<std::size_t>(i)];
+    etde_msg_FeatureTrack& w = storage[static_cast<std::size_t>(i)];
+    w.id = t.id;
+    w.kind = t.kind == TrackKind::kElbow ? etde_msg_TRACK_ELBOW : etde_msg_TRACK_TEE;
+    w.status = static_cast<etde_msg_TrackStatus>(t.status);
+    w.first_seen_odometer_m = t.first_seen_odometer_m;
+    w.last_seen_odometer_m = t.last_seen_odometer_m;
+    w.detections = t.detections;
+    w.theta = ValueToWire(t.theta);
+    w.radius = ValueToWire(t.radius);
+    w.distance = ValueToWire(t.distance);
+    w.length = ValueToWire(t.length);
+  }
+  msg.tracks._buffer = storage.data();
+  msg.tracks._length = static_cast<std::uint32_t>(n);
+  msg.tracks._maximum = static_cast<std::uint32_t>(kMaxTracks);
+  msg.tracks._release = false;
+}
+
+FeatureTracks TracksFromWire(const etde_msg_FeatureTracks& msg) {
+  FeatureTracks tracks;
+  tracks.frame_index = msg.frame_index;
+  tracks.odometer_m = msg.odometer_m;
+  const auto n = std::min<std::uint32_t>(msg.tracks._length, kMaxTracks);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const etde_msg_FeatureTrack& w = msg.tracks._buffer[i];
+    FeatureTrack& t = tracks.tracks[i];
+    t.id = w.id;
+    t.kind = w.kind == etde_msg_TRACK_ELBOW ? TrackKind::kElbow : TrackKind::kTee;
+    t.status = w.status == etde_msg_TRACK_CLOSED      ? TrackStatus::kClosed
+               : w.status == etde_msg_TRACK_CONFIRMED ? TrackStatus::kConfirmed
+                                                      : TrackStatus::kTentative;
+    t.first_seen_odometer_m = w.first_seen_odometer_m;
+    t.last_seen_odometer_m = w.last_seen_odometer_m;
+    t.detections = w.detections;
+    t.theta = ValueFromWire(w.theta);
+    t.radius = ValueFromWire(w.radius);
+    t.distance = ValueFromWire(w.distance);
+    t.length = ValueFromWire(w.length);
+  }
+  tracks.count = static_cast<int>(n);
+  return tracks;
 }
 
 }  // namespace etde::dds

@@ -29,6 +29,8 @@ const dds_topic_descriptor_t* DescriptorOf(Topic topic) {
       return &etde_msg_FrameReport_desc;
     case Topic::kHealth:
       return &etde_msg_Health_desc;
+    case Topic::kFeature:
+      return &etde_msg_FeatureTracks_desc;
   }
   return nullptr;
 }

@@ -154,6 +154,37 @@ struct TeeParams {
   double cut_margin_m = 0.01;
 };
 
+// Tracked features (FeatureTracker, feature_tracker.h). Per-frame σ of a parameter at distance
+// d with the feature visible over e metres of the ETDE band beyond its far point (an elbow's
+// tangent point T_E, a tee's E_T): (sigma + sigma_per_m·d + sigma_edge·(1 m)/(e + 0.05 m))·g,
+// relative to the value for radius and length; floor: the part of the error fusion does not
+// average out. Calibrated by tools/eval/calibrate_tracker.py on
+// config/eval/tracker_training.yaml (docs/results.md).
+struct SigmaModel {
+  double sigma = 0.0;
+  double sigma_per_m = 0.0;
+  double sigma_edge = 0.0;
+  double floor = 0.0;
+};
+
+struct TrackerParams {
+  // The defaults (the calibration) are in params.cc, so a new calibration rebuilds one file.
+  TrackerParams();
+  bool enabled = true;
+  double gate_sigma = 3.0;  // χ² gates at this many σ (1 degree of freedom)
+  int max_rejections = 3;   // gated out this often in a row: re-initialised from the newest
+  int confirm_detections = 3;
+  double tentative_timeout_m = 0.5;    // a tentative track undetected this far is dropped
+  double lost_after_m = 2.5;           // a confirmed track with Δx unknown: closed after this
+  double close_margin_m = 0.2;         // closed when Δx < −(l + this)
+  double min_update_distance_m = 0.0;  // no fusion from here on (at or inside the feature)
+  double odometry_sigma_per_m = 0.0;   // random walk of the odometer: σ² grows by this² per m
+  double pose_rms_ref_m = 0.0;         // evidence factor g = √(1 + (rms / this)²)
+  // θ in radians (written in degrees), distance in metres, radius and length relative.
+  SigmaModel elbow_theta, elbow_radius, elbow_distance, elbow_length;
+  SigmaModel tee_theta, tee_radius, tee_distance, tee_length;
+};
+
 struct Params {
   CameraParams camera;
   BandParams bands;
@@ -163,6 +194,7 @@ struct Params {
   DetectionParams detection;
   ElbowParams elbow;
   TeeParams tee;
+  TrackerParams tracker;
 };
 
 // Describes every field of Params to `visitor` (keys as in config/etde.yaml).

@@ -1,4 +1,5 @@
-// The whole RT-ETDE framework in one process (Fig. 4): pose → partition → EDE + TDE → report.
+// The whole RT-ETDE framework in one process (Fig. 4): pose → partition → EDE + TDE → report,
+// then the report into the feature tracker (feature_tracker.h).
 // The offline runner, the evaluation and the benchmarks use this; the DDS components run the
 // same stages in separate processes and must produce the same reports.
 //
@@ -11,6 +12,7 @@
 #include "etde/elbow_estimator.h"
 #include "etde/estimates.h"
 #include "etde/feature_aware_pose.h"
+#include "etde/feature_tracker.h"
 #include "etde/frame.h"
 #include "etde/params.h"
 #include "etde/partition.h"
@@ -25,12 +27,15 @@ class EtdePipeline {
   const FrameReport& Process(const Frame& frame);
   // What the pose range policy decided for the last processed frame (diagnostics).
   const PoseRangeDecision& pose_range() const { return pose_.decision(); }
+  // The tracked features after the last processed frame (FeatureTracker fed every report).
+  const FeatureTracks& tracks() const { return tracker_.tracks(); }
 
  private:
   FeatureAwarePoseEstimator pose_;
   EtdePartitioner partitioner_;
   ElbowEstimator elbow_;
   TeeEstimator tee_;
+  FeatureTracker tracker_;
   ElbowWorkItem elbow_item_;
   TeeWorkItem tee_item_;
   FrameReport report_;

@@ -15,6 +15,7 @@
 #include "etde/eval/runner.h"
 #include "etde/eval/suite.h"
 #include "etde/eval/summary.h"
+#include "etde/eval/tracked.h"
 #include "etde/io/config.h"
 #include "etde/io/errors.h"
 
@@ -37,6 +38,8 @@ int Run(int argc, char** argv) {
   std::string only;
   bool progress_flag = false;
   bool list = false;
+  double tracked_at_m = 1.0;
+  std::string frames_csv;
   app.add_option("SUITE", suite_arg, "Suite file, or a suite name in config/eval/")->required();
   auto config = etde::io::AddConfigOptions(app);
   app.add_flag("--json", json, "Print the results as JSON on stdout instead of the table");
@@ -52,6 +55,12 @@ int Run(int argc, char** argv) {
   app.add_option("--only", only, "Run only the cases whose name contains this text");
   app.add_flag("--progress", progress_flag, "Show progress on stderr even when not a terminal");
   app.add_flag("--list", list, "List the suite's cases and exit");
+  app.add_option("--tracked-at", tracked_at_m,
+                 "Distance before S_E / O_T (m) at which tracked and per-frame errors are compared")
+      ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--frames-csv", frames_csv,
+                 "Write every approach frame (truth, per-frame estimate, pose rms, matched track) "
+                 "to this CSV file (the input of tools/eval/calibrate_tracker.py)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -121,10 +130,19 @@ int Run(int argc, char** argv) {
     const auto files = etde::eval::WritePlots(runs, metrics, plot_dir);
     std::cerr << kProgram << ": wrote " << files.size() << " plots into " << plot_dir << "\n";
   }
+  if (!frames_csv.empty()) etde::eval::WriteFramesCsv(runs, metrics, frames_csv);
+  const etde::eval::TrackedResult tracked = etde::eval::EvaluateTracked(runs, metrics, tracked_at_m);
   if (json) {
-    std::cout << etde::eval::ToJson(result).dump(2) << "\n";
+    auto j = etde::eval::ToJson(result);
+    j["tracked"] = etde::eval::TrackedToJson(tracked);
+    std::cout << j.dump(2) << "\n";
   } else {
     std::cout << etde::eval::FormatTable(result);
+    std::cout << etde::eval::FormatTracked(tracked);
+    std::cout << "\nTracked-feature targets (issue 11):\n";
+    for (const auto& c : etde::eval::CheckTrackedTargets(tracked))
+      std::cout << "  [" << (c.met ? "met" : "NOT met") << "] " << c.what << ": " << c.measured
+                << " (target " << c.target << ")\n";
   }
   std::cout.flush();
   return std::cout ? etde::io::kExitOk : etde::io::kExitRuntimeError;

@@ -2,6 +2,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <map>
 #include <exception>
 #include <mutex>
 #include <numeric>
@@ -81,6 +83,65 @@ EstimateRecord EstimateOf(const std::optional<Estimate>& e) {
   return r;
 }
 
+std::optional<TrackedRecord> MatchTrack(const TruthFeature& next, const FeatureTracks& tracks) {
+  const TrackKind kind = next.kind == FeatureKind::kElbow ? TrackKind::kElbow : TrackKind::kTee;
+  const FeatureTrack* best = nullptr;
+  int of_kind = 0;
+  for (int i = 0; i < tracks.count; ++i) {
+    const FeatureTrack& t = tracks.tracks[static_cast<std::size_t>(i)];
+    if (t.kind != kind || t.status == TrackStatus::kClosed) continue;
+    ++of_kind;
+    if (!t.distance.known) continue;
+    const double e = std::abs(t.distance.value - next.distance_m);
+    if (e < kTrackMatchM && (!best || e < std::abs(best->distance.value - next.distance_m)))
+      best = &t;
+  }
+  if (!best && of_kind == 1) {
+    for (int i = 0; i < tracks.count; ++i) {
+      const FeatureTrack& t = tracks.tracks[static_cast<std::size_t>(i)];
+      if (t.kind == kind && t.status != TrackStatus::kClosed && !t.distance.known) best = &t;
+    }
+  }
+  if (!best) return std::nullopt;
+  TrackedRecord r;
+  r.id = best->id;
+  r.confirmed = best->status == TrackStatus::kConfirmed;
+  auto put = [](const TrackedValue& v, std::optional<double>& value, std::optional<double>& sigma) {
+    if (!v.known) return;
+    value = v.value;
+    sigma = v.sigma;
+  };
+  put(best->theta, r.theta, r.theta_sigma);
+  put(best->radius, r.radius, r.radius_sigma);
+  put(best->distance, r.distance, r.distance_sigma);
+  put(best->length, r.length, r.length_sigma);
+  return r;
+}
+
+// Confirmed tracks and whether each ever matched a true feature (for false tracks).
+struct TrackTally {
+  std::map<std::uint32_t, bool> matched;  // confirmed track id -> matched a true feature
+
+  void Add(const sim::FrameTruth& truth, const FeatureTracks& tracks) {
+    for (int i = 0; i < tracks.count; ++i) {
+      const FeatureTrack& t = tracks.tracks[static_cast<std::size_t>(i)];
+      if (t.status == TrackStatus::kTentative) continue;
+      bool& m = matched[t.id];
+      for (const sim::FeatureTruth& f : truth.features) {
+        const bool same = (f.kind == sim::FeatureKind::kElbow) == (t.kind == TrackKind::kElbow);
+        if (!same) continue;
+        if (!t.distance.known || std::abs(t.distance.value - f.distance_m) < kTrackMatchM) m = true;
+      }
+    }
+  }
+  int confirmed() const { return static_cast<int>(matched.size()); }
+  int false_tracks() const {
+    int n = 0;
+    for (const auto& [id, m] : matched) n += !m;
+    return n;
+  }
+};
+
 FrameRecord MakeRecord(const sim::FrameTruth& truth, const FrameReport& report) {
   FrameRecord r;
   r.frame = truth.frame_index;
@@ -95,6 +156,10 @@ FrameRecord MakeRecord(const sim::FrameTruth& truth, const FrameReport& report) 
   }
   r.pipe_type = report.pipe_type;
   r.pose_ok = report.pose.ok();
+  if (r.pose_ok) {
+    r.pose_rms_m = report.pose.rms_residual_m;
+    r.pose_radius_m = 0.25 * (report.pose.pose.d_max + report.pose.pose.d_min);
+  }
   if (report.pipe_type == PipeType::kElbow) r.estimate = EstimateOf(report.elbow);
   if (report.pipe_type == PipeType::kTee) r.estimate = EstimateOf(report.tee);
   return r;
@@ -168,6 +233,7 @@ RunRecord RunCase(const EvalCase& eval_case, std::uint64_t seed, const Params& b
 
   EtdePipeline pipeline(params);
   StageClock stages(params);
+  TrackTally tally;
   Frame frame;
   sim::FrameTruth truth;
   auto last_progress = Clock::now();
@@ -177,6 +243,8 @@ RunRecord RunCase(const EvalCase& eval_case, std::uint64_t seed, const Params& b
     const FrameReport& report = pipeline.Process(frame);
     const auto t1 = Clock::now();
     FrameRecord record = MakeRecord(truth, report);
+    if (record.next) record.tracked = MatchTrack(*record.next, pipeline.tracks());
+    tally.Add(truth, pipeline.tracks());
     record.times.total_ms = Ms(t1 - t0);
     stages.Time(frame, pipeline.pose_range(), report.pose, record.times);
     run.frames.push_back(record);
@@ -185,6 +253,8 @@ RunRecord RunCase(const EvalCase& eval_case, std::uint64_t seed, const Params& b
       options.on_progress(k + 1, count, eval_case.name);
     }
   }
+  run.confirmed_tracks = tally.confirmed();
+  run.false_tracks = tally.false_tracks();
   return run;
 }
 

@@ -118,6 +118,9 @@ class YamlDumper : public ParamVisitor {
     if (name == "tee") return "T-junction estimation (§4.4), Table 4";
     if (name == "pose_range")
       return "Feature-aware pose range before an elbow (PoseRangePolicy, not in the paper)";
+    if (name == "tracker")
+      return "Tracked features: per-frame estimates fused per elbow / tee with sigma "
+             "(FeatureTracker, not in the paper); sigma model from tools/eval/calibrate_tracker.py";
     return {};
   }
   static std::string Allowed(double min, double max, std::string_view unit) {

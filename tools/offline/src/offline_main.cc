@@ -83,7 +83,7 @@ int Run(int argc, char** argv) {
   for (std::size_t i = 0; i < reader.size(); ++i) {
     reader.Read(i, frame);
     const etde::FrameReport& report = pipeline.Process(frame);
-    std::cout << etde::offline::ReportToJsonLine(report) << '\n';
+    std::cout << etde::offline::ReportToJsonLine(report, pipeline.tracks()) << '\n';
     if (!report.pose.ok()) ++pose_failures;
     if (!quiet) {
       const std::string diagnostics = etde::offline::DescribeDiagnostics(report);

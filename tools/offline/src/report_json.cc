@@ -64,7 +64,48 @@ Json FeatureJson(const std::optional<Estimate>& estimate) {
   return j;
 }
 
+// A tracked value and its σ as two keys: NAME and NAME_sigma (null when unknown).
+void TrackedJson(Json& j, const char* name, const char* sigma_name, const TrackedValue& v,
+                 bool angle) {
+  if (!v.known) {
+    j[name] = nullptr;
+    j[sigma_name] = nullptr;
+    return;
+  }
+  j[name] = angle ? DirectionDegrees(v.value) : Number(v.value);
+  j[sigma_name] = angle ? Number(RadToDeg(v.sigma)) : Number(v.sigma);
+}
+
 }  // namespace
+
+Json TracksToJson(const FeatureTracks& tracks) {
+  Json a = Json::array();
+  for (int i = 0; i < tracks.count; ++i) {
+    const FeatureTrack& t = tracks.tracks[static_cast<std::size_t>(i)];
+    Json j = Json::object();
+    j["id"] = t.id;
+    j["kind"] = std::string(ToString(t.kind));
+    j["status"] = std::string(ToString(t.status));
+    j["first_seen_odometer_m"] = Number(t.first_seen_odometer_m);
+    j["detections"] = t.detections;
+    TrackedJson(j, "theta_deg", "theta_sigma_deg", t.theta, true);
+    TrackedJson(j, "radius_m", "radius_sigma_m", t.radius, false);
+    TrackedJson(j, "distance_m", "distance_sigma_m", t.distance, false);
+    TrackedJson(j, "length_m", "length_sigma_m", t.length, false);
+    a.push_back(std::move(j));
+  }
+  return a;
+}
+
+Json ReportToJson(const FrameReport& report, const FeatureTracks& tracks) {
+  Json j = ReportToJson(report);
+  j["tracks"] = TracksToJson(tracks);
+  return j;
+}
+
+std::string ReportToJsonLine(const FrameReport& report, const FeatureTracks& tracks) {
+  return ReportToJson(report, tracks).dump();
+}
 
 Json ReportToJson(const FrameReport& report) {
   Json j = Json::object();

@@ -3,10 +3,12 @@
 // sequence borrows the core buffer (_release = false), so the buffer must outlive the write.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string_view>
 
 #include "etde/estimates.h"
+#include "etde/feature_tracker.h"
 #include "etde/frame.h"
 #include "etde/pipe_pose.h"
 #include "etde/work_items.h"
@@ -54,5 +56,13 @@ TeeEstimate TeeFromWire(const etde_msg_TeeEstimate& msg);
 
 void ReportToWire(const FrameReport& report, etde_msg_FrameReport& msg);
 FrameReport ReportFromWire(const etde_msg_FrameReport& msg);
+
+// msg.tracks borrows `storage` (no allocation per sample); stamp_ns and report_ns are the
+// caller's.
+using WireTrackStorage = std::array<etde_msg_FeatureTrack, kMaxTracks>;
+void TracksToWire(const FeatureTracks& tracks, WireTrackStorage& storage,
+                  etde_msg_FeatureTracks& msg);
+// At most kMaxTracks tracks are taken (the IDL bound).
+FeatureTracks TracksFromWire(const etde_msg_FeatureTracks& msg);
 
 }  // namespace etde::dds

@@ -20,8 +20,9 @@ enum class Topic : int {
   kTeeEstimate,
   kReport,
   kHealth,
+  kFeature,
 };
-inline constexpr int kNumTopics = 8;
+inline constexpr int kNumTopics = 9;
 
 enum class Reliability { kReliable, kBestEffort };
 enum class Durability { kVolatile, kTransientLocal };
@@ -57,6 +58,8 @@ inline constexpr std::array<TopicQos, kNumTopics> kQosTable = {{
    Durability::kVolatile, "every fused report reaches the surface station"},
   {Topic::kHealth, "etde/health", "etde::msg::Health", Reliability::kReliable, 1, 0, 2.5, 1.0,
    Durability::kTransientLocal, "keyed by component, 1 Hz + on change; a late monitor gets the last state"},
+  {Topic::kFeature, "etde/feature", "etde::msg::FeatureTracks", Reliability::kReliable, 32, 2.5, 0, 1.0,
+   Durability::kVolatile, "the tracks after every fused report, like etde/report: reliable and as deep, so the controller sees every close; each sample carries the whole state, so volatile"},
 }};
 // clang-format on
 

@@ -45,6 +45,19 @@ struct StageTimes {
   double total_ms = -1;  // EtdePipeline::Process as a whole
 };
 
+// The track matched to the frame's nearest feature ahead (`next`): the open track of its kind
+// whose Δx is nearest the true Δx (within kTrackMatchM), or the only one of its kind when its Δx
+// is unknown. Values in the units of EstimateRecord, each with its σ.
+struct TrackedRecord {
+  std::uint32_t id = 0;
+  bool confirmed = false;
+  std::optional<double> theta, theta_sigma;
+  std::optional<double> radius, radius_sigma;
+  std::optional<double> distance, distance_sigma;
+  std::optional<double> length, length_sigma;
+};
+inline constexpr double kTrackMatchM = 0.5;
+
 struct FrameRecord {
   std::uint64_t frame = 0;
   double station_m = 0;              // true position along the centreline
@@ -54,6 +67,9 @@ struct FrameRecord {
   PipeType pipe_type = PipeType::kStraight;
   bool pose_ok = false;
   EstimateRecord estimate;
+  double pose_rms_m = 0;                 // the pose fit's rms residual (when pose_ok)
+  double pose_radius_m = 0;              // its mean wall radius (D_max + D_min) / 4
+  std::optional<TrackedRecord> tracked;  // the track of `next`, if any
   StageTimes times;
 };
 
@@ -63,6 +79,10 @@ struct RunRecord {
   std::string group;  // the suite file the case came from (plots are drawn per group)
   std::uint64_t seed = 0;
   std::vector<FrameRecord> frames;
+  // Tracks confirmed during the run, and those of them that never matched a true feature of
+  // their kind (|Δx_track − Δx_true| < kTrackMatchM on a frame, passed features included).
+  int confirmed_tracks = 0;
+  int false_tracks = 0;
 };
 
 }  // namespace etde::eval

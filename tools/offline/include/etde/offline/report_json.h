@@ -2,7 +2,12 @@
 // by etde-offline, etde-eval and the DDS monitor/tests so every tool writes the same JSON.
 //
 // What is written, exactly:
-//   {"frame", "odometer_m", "pipe_type", "pose", "elbow", "tee"} in this order.
+//   {"frame", "odometer_m", "pipe_type", "pose", "elbow", "tee"} in this order, and with the
+//   tracked features (FeatureTracker) "tracks" after them: an array of the frame's tracks in
+//   order of id, each {"id", "kind", "status", "first_seen_odometer_m", "detections",
+//   "theta_deg", "theta_sigma_deg", "radius_m", "radius_sigma_m", "distance_m",
+//   "distance_sigma_m", "length_m", "length_sigma_m"}; a value and its σ are null together when
+//   the track does not know it.
 //   - "pose" is an object of seven numbers when the pose fit succeeded (PoseResult::ok()), and an
 //     object whose seven fields are all null when it failed (the reason goes to stderr, see
 //     DescribeDiagnostics). Diameters and offsets in metres, angles in degrees.
@@ -18,6 +23,7 @@
 #include <string>
 
 #include "etde/estimates.h"
+#include "etde/feature_tracker.h"
 
 namespace etde::offline {
 
@@ -28,6 +34,12 @@ Json ReportToJson(const FrameReport& report);
 
 // ReportToJson(report) as one line of text, without the trailing newline.
 std::string ReportToJsonLine(const FrameReport& report);
+
+// The "tracks" array of a frame (FeatureTracker's output after its report).
+Json TracksToJson(const FeatureTracks& tracks);
+// What etde-offline prints: ReportToJson(report) followed by "tracks".
+Json ReportToJson(const FrameReport& report, const FeatureTracks& tracks);
+std::string ReportToJsonLine(const FrameReport& report, const FeatureTracks& tracks);
 
 // What a reader of stdout cannot see but a person debugging wants (for stderr): the pose
 // failure reason, a degraded report, a detected feature the class did not take (e.g. the tee

@@ -19,6 +19,7 @@ add_library(etde_core
   src/tee_estimator.cc
   src/partition.cc
   src/feature_tracker.cc
+  src/preview_sampler.cc
   src/pipeline.cc
 )
 target_include_directories(etde_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -7,6 +7,10 @@
 # ETDE_HOST: this host's name in deploy/hosts.yaml (default: the hostname); ETDE_PROFILES: where
 # `etde-deploy deploy/hosts.yaml --out DIR` wrote the profiles (default /etc/etde/cyclone);
 # ETDE_DOMAIN / ETDE_TETHER_DOMAIN: the networks' domains in deploy/hosts.yaml (0 and 1).
+# DDS Security is the default: each component runs with its own identity from ETDE_PKI
+# (default /etc/etde/pki, made by deploy/security/make-pki.sh): its profile gets
+# ETDE_PKI/<component>/cyclonedds-security.xml appended (the tether relay's tether side too).
+# ETDE_PKI=none runs unsecured.
 set -euo pipefail
 BIN="${1:?usage: etde-pig.sh BIN_DIR COMPONENT... [-- CAMERA_ARGS...]}"
 shift
@@ -21,6 +25,17 @@ ONBOARD="$PROFILES/$HOST-onboard.xml"
 export CYCLONEDDS_URI="file://$ONBOARD"
 export ETDE_DOMAIN="${ETDE_DOMAIN:-0}"
 TETHER_DOMAIN="${ETDE_TETHER_DOMAIN:-1}"
+PKI="${ETDE_PKI:-/etc/etde/pki}"
+if [[ "$PKI" != none ]]; then
+  for c in "${COMPONENTS[@]}"; do
+    [[ -f "$PKI/$c/cyclonedds-security.xml" ]] || {
+      echo "etde-pig: no DDS Security identity for '$c' in $PKI: make the PKI with" \
+        "deploy/security/make-pki.sh $PKI (deploy/README.md, \"DDS Security\")," \
+        "or set ETDE_PKI=none for an unsecured run" >&2
+      exit 2
+    }
+  done
+fi
 if (($(cat /proc/sys/net/core/rmem_max) < 33554432)); then
   sysctl -q -w net.core.rmem_max=67108864 || {
     echo "etde-pig: net.core.rmem_max < 32 MiB and not raisable: run as root" >&2; exit 2; }
@@ -37,8 +52,14 @@ trap 'exit 0' INT TERM
 for c in "${COMPONENTS[@]}"; do
   args=()
   [[ "$c" == camera ]] && args=("${CAMERA_ARGS[@]}")
-  [[ "$c" == tether ]] && args=(--tether-config "$PROFILES/$HOST-tether.xml" --tether-domain "$TETHER_DOMAIN")
-  "${RT[@]}" "$BIN/etde-$c" "${args[@]}" &
+  uri="$CYCLONEDDS_URI"
+  tether_uri="file://$PROFILES/$HOST-tether.xml"
+  if [[ "$PKI" != none ]]; then
+    uri="$uri,file://$PKI/$c/cyclonedds-security.xml"
+    tether_uri="$tether_uri,file://$PKI/$c/cyclonedds-security.xml"
+  fi
+  [[ "$c" == tether ]] && args=(--tether-config "$tether_uri" --tether-domain "$TETHER_DOMAIN")
+  CYCLONEDDS_URI="$uri" "${RT[@]}" "$BIN/etde-$c" "${args[@]}" &
   PIDS+=($!)
 done
 wait -n  # the first one to exit ends the board's run

@@ -2,9 +2,11 @@
 // every component's health; shows a live terminal view (pipe type, features and their
 // parameters, each tracked feature's distance to go and parameters ± σ, health of each
 // component), writes detections and state changes as JSON Lines (--events) and every report in
-// the offline-results format (--reports). With --truth (the camera's ground truth) it ends with
-// a summary: each feature, the distance before its start at which it was first detected, and
-// the estimated against the true parameters.
+// the offline-results format (--reports), and the decimated preview cloud of etde/preview
+// (--preview). A gap in the reports' frame indices is never silent: it becomes a
+// "missed_reports" event ("missed N reports (frames a..b)"). With --truth (the camera's ground
+// truth) it ends with a summary: each feature, the distance before its start at which it was
+// first detected, and the estimated against the true parameters.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -40,6 +42,7 @@ struct MonitorOptions {
   bool plain = false;
   std::string events;
   std::string reports;
+  std::string preview;
   std::string truth;
   std::uint64_t until_frames = 0;
   double duration_s = 0;
@@ -222,14 +225,44 @@ struct ComponentView {
   std::int64_t received_ns = 0;
 };
 
+// What the surface knows of etde/preview: samples so far, the last one's size and frame.
+struct PreviewView {
+  std::uint64_t received = 0;
+  std::uint64_t frame = 0;
+  std::size_t points = 0;
+  std::uint32_t band_points = 0;
+  std::int64_t first_ns = 0, last_ns = 0;  // monotonic arrival of the first and last sample
+  // Samples per second over the run so far (0 before the second sample).
+  double RateHz() const {
+    return received > 1 && last_ns > first_ns ? static_cast<double>(received - 1) /
+                                                    (static_cast<double>(last_ns - first_ns) * 1e-9)
+                                              : 0.0;
+  }
+};
+
+// Gaps in the report stream (frame indices that never arrived between two that did).
+struct GapTracker {
+  bool has_last = false;
+  std::uint64_t last = 0;
+  std::uint64_t missed = 0;  // reports missed since start
+};
+
 void DrawScreen(const std::optional<etde::FrameReport>& last, double latency_ms,
                 const std::optional<etde::FeatureTracks>& tracks,
                 const std::vector<std::string>& detections,
                 const std::map<std::string, ComponentView>& components, std::uint64_t received,
-                std::uint64_t degraded) {
+                std::uint64_t degraded, std::uint64_t missed, const PreviewView& preview) {
   std::printf("\033[H\033[2J");
-  std::printf("etde-monitor — surface station        reports %llu (degraded %llu)\n\n",
-              static_cast<unsigned long long>(received), static_cast<unsigned long long>(degraded));
+  std::printf("etde-monitor — surface station        reports %llu (degraded %llu, missed %llu)\n",
+              static_cast<unsigned long long>(received), static_cast<unsigned long long>(degraded),
+              static_cast<unsigned long long>(missed));
+  if (preview.received > 0) {
+    std::printf("preview: frame %llu, %zu of %u band points, %.2f Hz, %.1f s ago\n\n",
+                static_cast<unsigned long long>(preview.frame), preview.points, preview.band_points,
+                preview.RateHz(), static_cast<double>(MonotonicNs() - preview.last_ns) * 1e-9);
+  } else {
+    std::printf("preview: none yet\n\n");
+  }
   if (last) {
     const etde::FrameReport& r = *last;
     std::printf("frame %llu   odometer %.2f m   latency %.1f ms   %s%s\n",
@@ -297,14 +330,29 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
     reports_file.open(o.reports);
     if (!reports_file) throw etde::io::IoError(o.reports + ": cannot write the reports");
   }
+  std::ofstream preview_file;
+  if (!o.preview.empty()) {
+    preview_file.open(o.preview);
+    if (!preview_file) throw etde::io::IoError(o.preview + ": cannot write the preview");
+  }
 
   Participant participant(common.Domain(), FramePeriod(params));
   const dds_entity_t report_reader = participant.CreateReader(Topic::kReport);
   const dds_entity_t health_reader = participant.CreateReader(Topic::kHealth);
   const dds_entity_t feature_reader = participant.CreateReader(Topic::kFeature);
+  const dds_entity_t preview_reader = participant.CreateReader(Topic::kPreview);
   // The monitor's own health: reports taken, and peers its readers refused (incompatible QoS).
-  HealthReporter own_health(participant, "monitor");
-  ReaderWaitSet waitset(participant.handle(), {report_reader, health_reader, feature_reader});
+  // A subscribe-only identity (DDS Security, deploy/security) may not publish etde/health: the
+  // monitor then runs without it and says so.
+  std::optional<HealthReporter> own_health;
+  try {
+    own_health.emplace(participant, "monitor");
+  } catch (const DdsError& e) {
+    std::fprintf(stderr, "etde-monitor: not publishing its own health (%s); going on without it\n",
+                 e.what());
+  }
+  ReaderWaitSet waitset(participant.handle(),
+                        {report_reader, health_reader, feature_reader, preview_reader});
   if (!plain) std::printf("\033[?25l");  // hide the cursor while redrawing
 
   etde_msg_FrameReport report_msg{};
@@ -312,6 +360,9 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
   etde_msg_FeatureTracks feature_msg{};
   std::optional<etde::FeatureTracks> tracks;  // the latest
   std::map<std::uint32_t, etde::TrackStatus> track_status;  // for the track events
+  etde_msg_PreviewCloud preview_msg{};
+  PreviewView preview;
+  GapTracker gaps;
   dds_sample_info_t info;
   std::map<std::uint64_t, etde::FrameReport> reports;  // kept for the summary
   std::map<std::string, ComponentView> components;
@@ -332,6 +383,24 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
       const std::int64_t t0 = MonotonicNs();
       const etde::FrameReport r = ReportFromWire(report_msg);
       ++received;
+      // No silent gap: frame indices that never arrived between two that did are reported.
+      if (gaps.has_last && r.frame_index > gaps.last + 1) {
+        const std::uint64_t a = gaps.last + 1, b = r.frame_index - 1, n = b - a + 1;
+        gaps.missed += n;
+        if (own_health) own_health->CountDropped(n);
+        events.Write({{"event", "missed_reports"},
+                      {"count", n},
+                      {"first_frame", a},
+                      {"last_frame", b},
+                      {"message", "missed " + std::to_string(n) + " reports (frames " +
+                                      std::to_string(a) + ".." + std::to_string(b) + ")"}},
+                     plain);
+      } else if (gaps.has_last && r.frame_index <= gaps.last) {
+        events.Write({{"event", "stream_restart"}, {"frame", r.frame_index}, {"after", gaps.last}},
+                     plain);
+      }
+      gaps.has_last = true;
+      gaps.last = r.frame_index;
       if (r.degraded) ++degraded;
       last_report_ns = now;
       latency_ms = static_cast<double>(RealtimeNs() - report_msg.publish_ns) * 1e-6;
@@ -374,7 +443,7 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
       }
       reports[r.frame_index] = r;
       last = r;
-      own_health.RecordProcessing(static_cast<double>(MonotonicNs() - t0) * 1e-9);
+      if (own_health) own_health->RecordProcessing(static_cast<double>(MonotonicNs() - t0) * 1e-9);
     }
     while (TakeNext(feature_reader, &feature_msg, info)) {
       if (!info.valid_data) continue;
@@ -408,14 +477,41 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
       c.health = health_msg;
       c.received_ns = now;
     }
-    own_health.Poll();
+    while (TakeNext(preview_reader, &preview_msg, info)) {
+      if (!info.valid_data) continue;
+      if (preview_msg.xyzi._length % 4 != 0) {
+        if (own_health) {
+          own_health->CountRejected();
+          own_health->ReportProblem("rejected preview of frame " +
+                                    std::to_string(preview_msg.frame_index) +
+                                    ": point data not a multiple of 4 floats");
+        }
+        continue;
+      }
+      const etde::PreviewCloud p = PreviewFromWire(preview_msg);
+      if (preview.received == 0) preview.first_ns = now;
+      ++preview.received;
+      preview.last_ns = now;
+      preview.frame = p.frame_index;
+      preview.points = p.points.size();
+      preview.band_points = p.band_points;
+      if (preview_file.is_open()) {
+        preview_file << etde::offline::PreviewToJson(p).dump() << '\n';
+        preview_file.flush();
+      }
+    }
+    if (own_health) own_health->Poll();
     if (!plain && now - last_draw_ns > 250000000) {
-      DrawScreen(last, latency_ms, tracks, detections, components, received, degraded);
+      DrawScreen(last, latency_ms, tracks, detections, components, received, degraded, gaps.missed,
+                 preview);
       last_draw_ns = now;
     } else if (plain && now - last_status_ns > 1000000000) {
       std::printf(
-          "status reports=%llu degraded=%llu last_frame=%lld type=%s latency_ms=%.1f tracks=%d\n",
+          "status reports=%llu degraded=%llu missed=%llu previews=%llu preview_points=%zu "
+          "last_frame=%lld type=%s latency_ms=%.1f tracks=%d\n",
           static_cast<unsigned long long>(received), static_cast<unsigned long long>(degraded),
+          static_cast<unsigned long long>(gaps.missed),
+          static_cast<unsigned long long>(preview.received), preview.points,
           last ? static_cast<long long>(last->frame_index) : -1LL,
           last ? std::string(etde::ToString(last->pipe_type)).c_str() : "-", latency_ms,
           tracks ? tracks->count : 0);
@@ -432,12 +528,14 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
     }
   }
   if (!plain) {
-    DrawScreen(last, latency_ms, tracks, detections, components, received, degraded);
+    DrawScreen(last, latency_ms, tracks, detections, components, received, degraded, gaps.missed,
+               preview);
     std::printf("\033[?25h");
   }
-  own_health.PublishStopping();
+  if (own_health) own_health->PublishStopping();
   dds_sample_free(&report_msg, &etde_msg_FrameReport_desc, DDS_FREE_CONTENTS);
   dds_sample_free(&feature_msg, &etde_msg_FeatureTracks_desc, DDS_FREE_CONTENTS);
+  dds_sample_free(&preview_msg, &etde_msg_PreviewCloud_desc, DDS_FREE_CONTENTS);
   bool all_detected = true;
   if (!o.truth.empty()) all_detected = PrintSummary(reports, ReadTruth(o.truth));
   std::fflush(stdout);
@@ -449,8 +547,9 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
 int main(int argc, char** argv) {
   CLI::App app{
       "etde-monitor: surface station. Live view of etde/report, etde/feature (tracked features:\n"
-      "distance to go, parameters ± σ) and etde/health; events as\n"
-      "JSON Lines; with --truth a detection summary against ground truth."};
+      "distance to go, parameters ± σ), etde/health and etde/preview; events (detections, state\n"
+      "changes, missed reports) as JSON Lines; with --truth a detection summary against ground\n"
+      "truth."};
   CommonOptions common;
   AddCommonOptions(app, common);
   MonitorOptions o;
@@ -460,6 +559,9 @@ int main(int argc, char** argv) {
       "--reports", o.reports,
       "write every report to FILE (offline-results JSON Lines + \"degraded\", \"pose_held\",\n"
       "\"latency_ms\" camera publish -> receipt, \"received_ns\" CLOCK_REALTIME)");
+  app.add_option("--preview", o.preview,
+                 "write every etde/preview sample to FILE (JSON Lines, docs/conventions.md "
+                 "\"Preview lines\")");
   app.add_option("--truth", o.truth,
                  "ground truth JSON Lines (etde-camera --truth): print a summary at the end");
   app.add_flag("--require-detections", o.require_detections,

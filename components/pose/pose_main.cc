@@ -22,13 +22,14 @@
 #include "etde/feature_tracker.h"
 #include "etde/io/errors.h"
 #include "etde/partition.h"
+#include "etde/preview_sampler.h"
 
 namespace {
 
 using namespace etde::dds;
 
 struct Writers {
-  dds_entity_t pose, elbow_work, tee_work, report, feature;
+  dds_entity_t pose, elbow_work, tee_work, report, feature, preview;
 };
 
 // The feature tracker and its wire sample (allocated once).
@@ -98,7 +99,8 @@ int RunPose(const CommonOptions& options) {
   const Writers writers{
       participant.CreateWriter(Topic::kPose), participant.CreateWriter(Topic::kElbowWork),
       participant.CreateWriter(Topic::kTeeWork), participant.CreateWriter(Topic::kReport),
-      participant.CreateWriter(Topic::kFeature)};
+      participant.CreateWriter(Topic::kFeature),
+      participant.CreateWriter(Topic::kPreview)};
   HealthReporter health(participant, "pose");
   health.Watch(frame_reader, true, "frames");
   health.Watch(elbow_reader, true, "EDE estimates");
@@ -123,6 +125,11 @@ int RunPose(const CommonOptions& options) {
   etde_msg_ElbowWorkItem elbow_work_msg{};
   etde_msg_TeeWorkItem tee_work_msg{};
   etde_msg_FrameReport report_msg{};
+  // The surface's preview (<= 1 Hz, <= 3000 band points): sent after the work items, so it
+  // never delays EDE/TDE; its writer is keep-last 1 and never blocks (qos.h).
+  etde::PreviewSampler preview_sampler(params);
+  etde::PreviewCloud preview;
+  etde_msg_PreviewCloud preview_msg{};
   dds_sample_info_t info;
   bool have_last = false;
   std::uint64_t last_index = 0;
@@ -150,6 +157,7 @@ int RunPose(const CommonOptions& options) {
       if (have_last && frame_msg.frame_index <= last_index) {
         pose_estimator.Reset();  // the stream restarted (camera looped or was restarted)
         tracking.tracker.Reset();
+        preview_sampler.Reset();
       }
       have_last = true;
       last_index = frame_msg.frame_index;
@@ -183,6 +191,10 @@ int RunPose(const CommonOptions& options) {
       Check(dds_write(writers.elbow_work, &elbow_work_msg), "sending the elbow work item");
       Check(dds_write(writers.tee_work, &tee_work_msg), "sending the tee work item");
       health.RecordProcessing(static_cast<double>(t1 - t0) * 1e-9);
+      if (preview_sampler.Sample(frame, pose, pose_estimator.decision().etde_near_m, preview)) {
+        PreviewToWire(preview, frame_msg.publish_ns, preview_msg);
+        Check(dds_write(writers.preview, &preview_msg), "publishing the preview");
+      }
     }
 
     // No next frame (camera stopped or stalled): give results two frame periods at most.
@@ -204,7 +216,8 @@ int main(int argc, char** argv) {
       "etde-pose: the ETDE process (§5, Fig. 14) over DDS: pose and pipe estimation (§4.1),\n"
       "partition into elbow/tee work items, and fusion of EDE/TDE results into reports.\n"
       "Reads etde/frame, etde/estimate/{elbow,tee}; publishes etde/pose, etde/work/{elbow,tee},\n"
-      "etde/report, etde/feature (tracked features) and etde/health."};
+      "etde/report, etde/feature (tracked features), etde/preview (<= 1 Hz decimated band points\n"
+      "for the surface) and etde/health."};
   CommonOptions options;
   AddCommonOptions(app, options);
   if (const int rc = ParseCommandLine(app, argc, argv); rc >= 0) return rc;

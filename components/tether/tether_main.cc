@@ -1,7 +1,7 @@
 // etde-tether: the only etde process with a participant on the tether to the surface station.
-// It reads etde/report and etde/health in the on-board domain and writes them, unchanged, in
-// the tether domain (its own participant, bound to the tether interface by its own Cyclone
-// profile). So no on-board writer ever has a remote reader behind the tether, and a slow,
+// It reads etde/report, etde/health and etde/preview in the on-board domain and writes them,
+// unchanged, in the tether domain (its own participant, bound to the tether interface by its own
+// Cyclone profile). So no on-board writer ever has a remote reader behind the tether, and a slow,
 // lossy or cut tether cannot reach etde-pose or the camera (deploy/README.md, "The tether
 // cannot stall the PIG"):
 //   - its on-board readers are reliable keep-last: Cyclone's receive thread acknowledges every
@@ -122,24 +122,30 @@ int RunTether(const CommonOptions& common, const TetherOptions& o) {
     Relay<etde_msg_FrameReport> reports(onboard, tether, Topic::kReport,
                                         &etde_msg_FrameReport_desc);
     Relay<etde_msg_Health> healths(onboard, tether, Topic::kHealth, &etde_msg_Health_desc);
+    Relay<etde_msg_PreviewCloud> previews(onboard, tether, Topic::kPreview,
+                                          &etde_msg_PreviewCloud_desc);
     health.Watch(reports.in, true, "reports");
-    ReaderWaitSet waitset(onboard.handle(), {reports.in, healths.in});
+    ReaderWaitSet waitset(onboard.handle(), {reports.in, healths.in, previews.in});
     while (!StopRequested()) {
       waitset.Wait(DDS_MSECS(50));
       reports.Pump(health);
       healths.Pump(health);
+      previews.Pump(health);
       health.Poll();
     }
     health.PublishStopping();
     healths.Pump(health);  // our own STOPPING, so the surface sees it
-    std::fprintf(stderr,
-                 "etde-tether: reports relayed=%llu dropped=%llu max_write_ms=%.3f; health "
-                 "relayed=%llu dropped=%llu; report writer: %s\n",
-                 static_cast<unsigned long long>(reports.relayed),
-                 static_cast<unsigned long long>(reports.dropped), reports.max_write_s * 1e3,
-                 static_cast<unsigned long long>(healths.relayed),
-                 static_cast<unsigned long long>(healths.dropped),
-                 FormatWriterStats(ReadWriterStats(reports.out)).c_str());
+    std::fprintf(
+        stderr,
+        "etde-tether: reports relayed=%llu dropped=%llu max_write_ms=%.3f; health "
+        "relayed=%llu dropped=%llu; preview relayed=%llu dropped=%llu; report writer: %s\n",
+        static_cast<unsigned long long>(reports.relayed),
+        static_cast<unsigned long long>(reports.dropped), reports.max_write_s * 1e3,
+        static_cast<unsigned long long>(healths.relayed),
+        static_cast<unsigned long long>(healths.dropped),
+        static_cast<unsigned long long>(previews.relayed),
+        static_cast<unsigned long long>(previews.dropped),
+        FormatWriterStats(ReadWriterStats(reports.out)).c_str());
   }
   dds_delete(tether_domain);
   return rc;
@@ -149,7 +155,8 @@ int RunTether(const CommonOptions& common, const TetherOptions& o) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "etde-tether: relays etde/report and etde/health from the on-board domain (CYCLONEDDS_URI,\n"
+      "etde-tether: relays etde/report, etde/health, etde/preview from the on-board domain "
+      "(CYCLONEDDS_URI,\n"
       "--domain) to the surface station's tether domain (--tether-config, --tether-domain), so\n"
       "no on-board writer has a reader behind the tether and the tether cannot stall the PIG."};
   CommonOptions common;

@@ -18,3 +18,5 @@ etde_add_test(test_core_feature_tracker SOURCES feature_tracker_test.cc
   LIBS etde_core etde_test_alloc_counter LABELS core)
 etde_add_test(test_core_pose_range_policy SOURCES pose_range_policy_test.cc
   LIBS etde_core etde_test_alloc_counter LABELS core)
+etde_add_test(test_core_preview_sampler SOURCES preview_sampler_test.cc
+  LIBS etde_core etde_test_pipe_raycast etde_test_alloc_counter LABELS core)

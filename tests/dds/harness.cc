@@ -215,7 +215,8 @@ void Observer::Pump(double seconds) {
     while (TakeNext(report_reader_, &report_msg_, info)) {
       any = true;
       if (info.valid_data) {
-        reports.push_back({ReportFromWire(report_msg_), Now(), report_msg_.publish_ns});
+        reports.push_back(
+            {ReportFromWire(report_msg_), Now(), report_msg_.publish_ns, report_msg_.report_ns});
       }
     }
     while (TakeNext(health_reader_, &health_msg_, info)) {

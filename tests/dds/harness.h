@@ -92,6 +92,7 @@ class Observer {
     FrameReport report;
     std::int64_t received_mono_ns;
     std::int64_t publish_ns;
+    std::int64_t report_ns;  // when ETDE published it (FrameReport.report_ns on the wire)
   };
   struct HealthSample {
     etde_msg_Health health;

@@ -371,23 +371,29 @@ PipelineResult RunPipeline(int domain, double rate, std::uint64_t frames, double
   return res;
 }
 
-// The frame hop's two topics with the frame QoS (infinite deadline: a ping-pong is not a
-// stream). The ping side writes "ping" and reads "pong"; the pong side the other way round.
+// The hop's two topics with the QoS of the payload's topic (infinite deadline: a ping-pong is
+// not a stream): a 640x480 PointCloudFrame on etde/bench/ping|pong (the frame topic's QoS), or a
+// FrameReport on etde/bench/report_ping|report_pong (the report topic's). The ping side writes
+// "ping" and reads "pong"; the pong side the other way round.
 enum class HopSide { kPing, kPong };
+enum class HopPayload { kFrame, kReport };
 struct HopEndpoints {
   dds_entity_t reader;
   dds_entity_t writer;
 };
-HopEndpoints CreateHopEndpoints(Participant& participant, HopSide side) {
-  dds_qos_t* qos = MakeQos(Topic::kFrame, 0.1);
+HopEndpoints CreateHopEndpoints(Participant& participant, HopSide side, HopPayload payload) {
+  const bool frame = payload == HopPayload::kFrame;
+  dds_qos_t* qos = MakeQos(frame ? Topic::kFrame : Topic::kReport, 0.1);
   dds_qset_deadline(qos, DDS_INFINITY);
   const auto topic = [&](const char* name) {
     return Check(
-        dds_create_topic(participant.handle(), &etde_msg_PointCloudFrame_desc, name, qos, nullptr),
+        dds_create_topic(participant.handle(),
+                         frame ? &etde_msg_PointCloudFrame_desc : &etde_msg_FrameReport_desc, name,
+                         qos, nullptr),
         name);
   };
-  const dds_entity_t ping_t = topic("etde/bench/ping");
-  const dds_entity_t pong_t = topic("etde/bench/pong");
+  const dds_entity_t ping_t = topic(frame ? "etde/bench/ping" : "etde/bench/report_ping");
+  const dds_entity_t pong_t = topic(frame ? "etde/bench/pong" : "etde/bench/report_pong");
   const bool ping = side == HopSide::kPing;
   const HopEndpoints endpoints{
       Check(dds_create_reader(participant.handle(), ping ? pong_t : ping_t, qos, nullptr),
@@ -398,21 +404,23 @@ HopEndpoints CreateHopEndpoints(Participant& participant, HopSide side) {
   return endpoints;
 }
 
-// Pong side of the frame hop: echoes every ping frame back.
-int RunPong(int domain) {
+// Pong side of a hop: echoes every ping sample back.
+int RunPong(int domain, HopPayload payload) {
   InstallStopHandlers();
   Participant participant(domain, 0.1);
-  const auto [reader, writer] = CreateHopEndpoints(participant, HopSide::kPong);
+  const auto [reader, writer] = CreateHopEndpoints(participant, HopSide::kPong, payload);
   ReaderWaitSet waitset(participant.handle(), {reader});
-  etde_msg_PointCloudFrame msg{};
+  etde_msg_PointCloudFrame frame{};
+  etde_msg_FrameReport report{};
+  void* msg = payload == HopPayload::kFrame ? static_cast<void*>(&frame) : &report;
   dds_sample_info_t info;
   while (!StopRequested()) {
     waitset.Wait(DDS_MSECS(100));
-    while (TakeNext(reader, &msg, info)) {
-      if (info.valid_data) dds_write(writer, &msg);
+    while (TakeNext(reader, msg, info)) {
+      if (info.valid_data) dds_write(writer, msg);
     }
   }
-  dds_sample_free(&msg, &etde_msg_PointCloudFrame_desc, DDS_FREE_CONTENTS);
+  dds_sample_free(&frame, &etde_msg_PointCloudFrame_desc, DDS_FREE_CONTENTS);
   return 0;
 }
 
@@ -464,14 +472,16 @@ HopStats SummarizeHop(const std::vector<std::pair<int, double>>& samples) {
 }
 
 HopStats RunHop(int domain, double rate, int samples, const std::string& self,
-                const std::string& logs) {
-  std::vector<Child> children = {
-      Spawn(self, {"--pong", "--domain", std::to_string(domain)}, logs + "/pong.log")};
+                const std::string& logs, HopPayload payload = HopPayload::kFrame) {
+  const bool frame_payload = payload == HopPayload::kFrame;
+  std::vector<std::string> pong_args = {"--pong", "--domain", std::to_string(domain)};
+  if (!frame_payload) pong_args.push_back("--pong-report");
+  std::vector<Child> children = {Spawn(self, pong_args, logs + "/pong.log")};
   std::vector<std::pair<int, double>> hops;
   MachineLoad load;
   {
     Participant participant(domain, 0.1);
-    const auto [reader, writer] = CreateHopEndpoints(participant, HopSide::kPing);
+    const auto [reader, writer] = CreateHopEndpoints(participant, HopSide::kPing, payload);
     ReaderWaitSet waitset(participant.handle(), {reader});
     WaitForReaders(writer, 1, 20.0);
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -480,6 +490,7 @@ HopStats RunHop(int domain, double rate, int samples, const std::string& self,
     frame.height = 480;
     frame.points.assign(640 * 480, etde::PointXYZI{1.0f, 0.5f, 0.25f, 100.0f});
     etde_msg_PointCloudFrame out{}, in{};
+    etde_msg_FrameReport report_out{}, report_in{};
     dds_sample_info_t info;
     const auto period = static_cast<std::int64_t>(1e9 / rate);
     const int per_window = std::max(1, static_cast<int>(std::lround(rate)));
@@ -490,14 +501,24 @@ HopStats RunHop(int domain, double rate, int samples, const std::string& self,
       if (i % per_window == 0) load.Sample();
       frame.meta.index = static_cast<std::uint64_t>(i);
       const std::int64_t t = MonotonicNs();
-      FrameToWire(frame, "bench", t, out);
-      dds_write(writer, &out);
+      if (frame_payload) {
+        FrameToWire(frame, "bench", t, out);
+        dds_write(writer, &out);
+      } else {
+        report_out.frame_index = frame.meta.index;
+        report_out.publish_ns = t;
+        dds_write(writer, &report_out);
+      }
       const std::int64_t until = t + 1000000000;
       bool got = false;
       while (!got && MonotonicNs() < until) {
         waitset.Wait(DDS_MSECS(50));
-        while (TakeNext(reader, &in, info)) {
-          if (info.valid_data && in.frame_index == frame.meta.index) got = true;
+        if (frame_payload) {
+          while (TakeNext(reader, &in, info))
+            if (info.valid_data && in.frame_index == frame.meta.index) got = true;
+        } else {
+          while (TakeNext(reader, &report_in, info))
+            if (info.valid_data && report_in.frame_index == frame.meta.index) got = true;
         }
       }
       // One hop = half the round trip, as ddsperf reports it (ddsperf.c, process_pong).
@@ -731,7 +752,8 @@ int main(int argc, char** argv) {
   std::vector<double> rates = {10.0, 30.0};
   std::vector<std::uint64_t> frames = {300, 3000};
   int hop_samples = 300;
-  bool pong = false, skip_pipeline = false;
+  bool pong = false, pong_report = false, skip_pipeline = false;
+  std::vector<std::string> security;
   int domain = -1;
   double warmup_s = 1.0;
   std::string sched = ToString(kRealtimePath);
@@ -758,6 +780,14 @@ int main(int argc, char** argv) {
                "print it against loopback with the tether's bytes per second; no frame hop");
   app.add_option("--domain", domain, "DDS domain id (default: random)");
   app.add_flag("--pong", pong, "internal: the echo side of the frame hop");
+  app.add_flag("--pong-report", pong_report, "internal: with --pong, echo reports, not frames");
+  app.add_option("--security", security,
+                 "also measure what DDS Security costs, for the frame hop and a report hop at "
+                 "30 Hz, in each of these modes: none (no DDS Security), open (authenticated, "
+                 "access-controlled, not protected), sign (AES-GMAC), encrypt (AES-GCM); e.g. "
+                 "--security none open sign encrypt. Makes a PKI per mode with "
+                 "deploy/security/make-pki.sh in the logs directory")
+      ->check(CLI::IsMember({"none", "open", "sign", "encrypt"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -765,7 +795,7 @@ int main(int argc, char** argv) {
   }
   g_bin_dir = ETDE_BIN_DIR;
   return etde::io::RunReportingErrors("etde-dds-bench", [&]() -> int {
-    if (pong) return RunPong(domain);
+    if (pong) return RunPong(domain, pong_report ? HopPayload::kReport : HopPayload::kFrame);
     if (rates.size() != frames.size())
       throw etde::io::ConfigError("--rates and --frames differ in length");
     if (warmup_s < 0) throw etde::io::ConfigError("--warmup: must be >= 0 s");
@@ -850,6 +880,33 @@ int main(int argc, char** argv) {
       return 0;
     }
     const double hop_rate = 30.0;
+    // DDS Security's cost: the same hops with the bench identity of a PKI per mode, whose
+    // governance protects every topic (etde/bench/* too) with that mode's kind.
+    struct SecurityRow {
+      std::string mode;
+      HopStats frame, report;
+    };
+    std::vector<SecurityRow> security_rows;
+    for (const std::string& mode : security) {
+      std::string uri = config.uri;
+      if (mode != "none") {
+        const std::string pki = logs + "/pki-" + mode;
+        const std::string cmd = std::string(ETDE_SOURCE_DIR) +
+                                "/deploy/security/make-pki.sh --onboard " + mode + " --tether " +
+                                mode + " " + pki + " >" + logs + "/make-pki-" + mode + ".log 2>&1";
+        if (std::system(cmd.c_str()) != 0)
+          throw etde::io::IoError("make-pki.sh failed for --security " + mode + "; see " + logs +
+                                  "/make-pki-" + mode + ".log");
+        uri += ",file://" + pki + "/bench/cyclonedds-security.xml";
+      }
+      setenv("CYCLONEDDS_URI", uri.c_str(), 1);  // this process's participants and the pong's
+      std::fprintf(stderr, "security %s: frame hop, then report hop, 30 Hz...\n", mode.c_str());
+      SecurityRow row{
+          mode, RunHop(domain, hop_rate, hop_samples, "/proc/self/exe", logs),
+          RunHop(domain, hop_rate, hop_samples, "/proc/self/exe", logs, HopPayload::kReport)};
+      security_rows.push_back(row);
+    }
+    setenv("CYCLONEDDS_URI", config.uri.c_str(), 1);
     std::fprintf(stderr, "frame hop (etde PointCloudFrame ping-pong, 30 Hz)...\n");
     const HopStats ours = RunHop(domain, hop_rate, hop_samples, "/proc/self/exe", logs);
     std::fprintf(stderr, "ddsperf ping/pong, size 4915200, 30 Hz...\n");
@@ -923,6 +980,26 @@ int main(int argc, char** argv) {
         ref.n, ref.windows, ref.mean, ref.median_window_p50, ref.median_window_p99, ref.max,
         ref.load.c_str());
     const auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+    if (!security_rows.empty()) {
+      std::printf(
+          "\nDDS Security (Cyclone's plugins; make-pki.sh --onboard MODE --tether MODE), 30 Hz "
+          "ping-pong, one hop = round trip / 2, first second dropped; p50 / p99 over samples, "
+          "and the ratio of the mean to the first row's:\n\n");
+      std::printf(
+          "| security | frame hop (4,915,200 B) p50 / p99 / max ms | frame hop mean ms (x) | "
+          "report hop p50 / p99 / max ms | report hop mean ms (x) | samples frame / report |\n");
+      std::printf("|---|---|---|---|---|---|\n");
+      const SecurityRow& base = security_rows.front();
+      for (const SecurityRow& r : security_rows) {
+        std::printf(
+            "| %s | %.2f / %.2f / %.2f | %.2f (%.2f) | %.3f / %.3f / %.3f | %.3f (%.2f) | "
+            "%zu / %zu |\n",
+            r.mode.c_str(), r.frame.pooled.p50, r.frame.pooled.p99, r.frame.max, r.frame.mean,
+            ratio(r.frame.mean, base.frame.mean), r.report.pooled.p50, r.report.pooled.p99,
+            r.report.max, r.report.mean, ratio(r.report.mean, base.report.mean), r.frame.n,
+            r.report.n);
+      }
+    }
     std::printf(
         "\nframe hop ratio etde/ddsperf: median window p50 %.2f, mean %.2f, median window p99 "
         "%.2f (target <= 1.5)\n",

@@ -297,4 +297,41 @@ FeatureTracks TracksFromWire(const etde_msg_FeatureTracks& msg) {
   return tracks;
 }
 
+void PreviewToWire(const PreviewCloud& preview, std::int64_t publish_ns,
+                   etde_msg_PreviewCloud& msg) {
+  msg.frame_index = preview.frame_index;
+  msg.stamp_ns = preview.stamp_ns;
+  msg.has_stamp = preview.has_stamp;
+  msg.publish_ns = publish_ns;
+  msg.odometer_m = preview.odometer_m;
+  msg.band_near_m = preview.band_near_m;
+  msg.band_far_m = preview.band_far_m;
+  msg.band_points = preview.band_points;
+  msg.stride = preview.stride;
+  static_assert(sizeof(PointXYZI) == 4 * sizeof(float));
+  const std::size_t n = std::min<std::size_t>(preview.points.size(), kMaxPreviewPoints);
+  msg.xyzi._buffer = const_cast<float*>(reinterpret_cast<const float*>(preview.points.data()));
+  msg.xyzi._length = static_cast<std::uint32_t>(4 * n);
+  msg.xyzi._maximum = msg.xyzi._length;
+  msg.xyzi._release = false;
+}
+
+PreviewCloud PreviewFromWire(const etde_msg_PreviewCloud& msg) {
+  PreviewCloud p;
+  p.frame_index = msg.frame_index;
+  p.stamp_ns = msg.stamp_ns;
+  p.has_stamp = msg.has_stamp;
+  p.odometer_m = msg.odometer_m;
+  p.band_near_m = msg.band_near_m;
+  p.band_far_m = msg.band_far_m;
+  p.band_points = msg.band_points;
+  p.stride = msg.stride;
+  const std::size_t n = msg.xyzi._length / 4;
+  p.points.resize(n);
+  const float* f = msg.xyzi._buffer;
+  for (std::size_t i = 0; i < n; ++i)
+    p.points[i] = {f[4 * i], f[4 * i + 1], f[4 * i + 2], f[4 * i + 3]};
+  return p;
+}
+
 }  // namespace etde::dds

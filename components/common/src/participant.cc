@@ -31,6 +31,8 @@ const dds_topic_descriptor_t* DescriptorOf(Topic topic) {
       return &etde_msg_Health_desc;
     case Topic::kFeature:
       return &etde_msg_FeatureTracks_desc;
+    case Topic::kPreview:
+      return &etde_msg_PreviewCloud_desc;
   }
   return nullptr;
 }

@@ -41,6 +41,8 @@ void PrintQosTable(double frame_period_s) {
     char deadline[64];
     if (q.deadline_periods > 0) {
       std::snprintf(deadline, sizeof deadline, "%.1f T = %.0f ms", q.deadline_periods, d * 1e3);
+    } else if (d <= 0) {
+      std::snprintf(deadline, sizeof deadline, "none");
     } else {
       std::snprintf(deadline, sizeof deadline, "%.1f s", d);
     }

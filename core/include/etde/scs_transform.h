@@ -1,10 +1,14 @@
 // Transform of camera points into the SCS with point skipping N_p (§4.1 end, §5).
 #pragma once
 
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
 #include <cstddef>
 
 #include "etde/frame.h"
 #include "etde/pipe_pose.h"
+#include "etde/point_skip.h"
 #include "etde/scs_cloud.h"
 
 namespace etde {
@@ -16,5 +20,43 @@ namespace etde {
 // counted as dropped; MakePointSkipPattern(point_skip, frame).count() bounds what can pass.
 void TransformToScs(const Frame& frame, const PipePose& pose, int point_skip, double x_min,
                     double x_max, ScsCloud& out);
+
+// The one definition of which points a band [x_min, x_max) of SCS x holds (TransformToScs, the
+// preview of preview_sampler.h): calls f(p, x_s) for every point p of `frame` (camera frame) that
+// the skipping N_p = `point_skip` selects, that is valid and whose SCS x (float32, x_s) lies in
+// [x_min, x_max), in row-major order. Allocation-free.
+template <typename F>
+void ForEachBandPoint(const Frame& frame, const PipePose& pose, int point_skip, double x_min,
+                      double x_max, F&& f) {
+  const Eigen::Matrix3f r = pose.Rotation().cast<float>();
+  const float r00 = r(0, 0), r01 = r(0, 1), r02 = r(0, 2);
+  const float lo = static_cast<float>(x_min), hi = static_cast<float>(x_max);
+  // §5: the shared skipping pattern (a lattice of rows × columns on an organized frame).
+  const PointSkipPattern pattern = MakePointSkipPattern(point_skip, frame);
+  const std::size_t step = pattern.col_stride;
+  const std::size_t cols = pattern.cols();
+  const PointXYZI* points = frame.points.data();
+
+  // Per selected row, blocks of strided points: first X_S of the whole block (a branch-free loop
+  // the compiler vectorises), then the band test and `f` for the points that pass. Invalid points
+  // are NaN, so their X_S fails the band test without a separate check.
+  constexpr std::size_t kBlock = 256;
+  alignas(32) std::array<float, kBlock> xs;
+  for (std::uint32_t row = 0; row < pattern.height; row += pattern.row_stride) {
+    const PointXYZI* line = points + static_cast<std::size_t>(row) * pattern.width;
+    for (std::size_t first = 0; first < cols; first += kBlock) {
+      const std::size_t m = std::min(kBlock, cols - first);
+      const PointXYZI* block = line + first * step;
+      for (std::size_t k = 0; k < m; ++k) {
+        const PointXYZI& p = block[k * step];
+        xs[k] = r00 * p.x + r01 * p.y + r02 * p.z;
+      }
+      for (std::size_t k = 0; k < m; ++k) {
+        if (!(xs[k] >= lo && xs[k] < hi)) continue;
+        f(block[k * step], xs[k]);
+      }
+    }
+  }
+}
 
 }  // namespace etde

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -18,6 +19,7 @@
 #include "etde/io/recording.h"
 #include "etde/offline/report_json.h"
 #include "etde/pipeline.h"
+#include "etde/preview_sampler.h"
 
 namespace {
 
@@ -55,6 +57,7 @@ int Run(int argc, char** argv) {
   std::string frame_name = "camera";
   bool progress_flag = false;
   bool quiet = false;
+  std::string preview_path;
   app.add_option("RECORDING", recording, "Recording directory (frames.csv + cloud files)")
       ->required();
   auto config = etde::io::AddConfigOptions(app);
@@ -65,6 +68,10 @@ int Run(int argc, char** argv) {
   app.add_flag("--progress", progress_flag,
                "Show progress on stderr even when stderr is not a terminal");
   app.add_flag("--quiet", quiet, "Do not print per-frame diagnostics on stderr");
+  app.add_option("--preview", preview_path,
+                 "Also write the surface preview the DDS etde-pose publishes on etde/preview "
+                 "(at most 1 Hz of frame time, <= 3000 points of the ETDE band, camera frame) "
+                 "to FILE, one JSON object per sample (docs/conventions.md \"Preview lines\")");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -77,6 +84,13 @@ int Run(int argc, char** argv) {
   etde::io::RecordingReader reader(recording, point_frame);
 
   etde::EtdePipeline pipeline(params);
+  std::ofstream preview_file;
+  if (!preview_path.empty()) {
+    preview_file.open(preview_path);
+    if (!preview_file) throw etde::io::IoError(preview_path + ": cannot write the preview");
+  }
+  etde::PreviewSampler sampler(params);
+  etde::PreviewCloud preview;
   etde::Frame frame;
   Progress progress(progress_flag || isatty(STDERR_FILENO), reader.size());
   std::size_t pose_failures = 0;
@@ -84,6 +98,10 @@ int Run(int argc, char** argv) {
     reader.Read(i, frame);
     const etde::FrameReport& report = pipeline.Process(frame);
     std::cout << etde::offline::ReportToJsonLine(report, pipeline.tracks()) << '\n';
+    if (preview_file.is_open() &&
+        sampler.Sample(frame, report.pose, pipeline.pose_range().etde_near_m, preview)) {
+      preview_file << etde::offline::PreviewToJson(preview).dump() << '\n';
+    }
     if (!report.pose.ok()) ++pose_failures;
     if (!quiet) {
       const std::string diagnostics = etde::offline::DescribeDiagnostics(report);
@@ -95,6 +113,10 @@ int Run(int argc, char** argv) {
     progress.Update(i + 1);
   }
   std::cout.flush();
+  if (preview_file.is_open()) {
+    preview_file.flush();
+    if (!preview_file) throw etde::io::IoError(preview_path + ": writing the preview failed");
+  }
   if (!std::cout) {
     std::cerr << kProgram << ": error: writing the results to stdout failed\n";
     return etde::io::kExitRuntimeError;

@@ -122,6 +122,24 @@ std::string ReportToJsonLine(const FrameReport& report) {
   return ReportToJson(report).dump();
 }
 
+Json PreviewToJson(const PreviewCloud& preview) {
+  Json j = Json::object();
+  j["frame"] = preview.frame_index;
+  j["stamp_ns"] = preview.has_stamp ? Json(preview.stamp_ns) : Json(nullptr);
+  j["odometer_m"] = Number(preview.odometer_m);
+  j["band_near_m"] = Number(preview.band_near_m);
+  j["band_far_m"] = Number(preview.band_far_m);
+  j["band_points"] = preview.band_points;
+  j["stride"] = preview.stride;
+  Json points = Json::array();
+  for (const PointXYZI& p : preview.points) {
+    points.push_back({static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z),
+                      static_cast<double>(p.intensity)});
+  }
+  j["points"] = std::move(points);
+  return j;
+}
+
 std::string DescribeDiagnostics(const FrameReport& report) {
   std::ostringstream out;
   auto sep = [&out]() {

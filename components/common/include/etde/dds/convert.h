@@ -11,6 +11,7 @@
 #include "etde/feature_tracker.h"
 #include "etde/frame.h"
 #include "etde/pipe_pose.h"
+#include "etde/preview_sampler.h"
 #include "etde/work_items.h"
 #include "etde_msgs.h"
 
@@ -64,5 +65,13 @@ void TracksToWire(const FeatureTracks& tracks, WireTrackStorage& storage,
                   etde_msg_FeatureTracks& msg);
 // At most kMaxTracks tracks are taken (the IDL bound).
 FeatureTracks TracksFromWire(const etde_msg_FeatureTracks& msg);
+// Largest preview accepted: the IDL bound of PreviewCloud.xyzi, 3000 points.
+inline constexpr std::uint32_t kMaxPreviewPoints = 3000;
+// Borrows preview.points for msg.xyzi (at most kMaxPreviewPoints: the IDL bound).
+void PreviewToWire(const PreviewCloud& preview, std::int64_t publish_ns,
+                   etde_msg_PreviewCloud& msg);
+// Copies msg into `preview`; the points' length must be a multiple of 4 (the serializer has
+// already enforced the bound).
+PreviewCloud PreviewFromWire(const etde_msg_PreviewCloud& msg);
 
 }  // namespace etde::dds

@@ -24,6 +24,7 @@
 
 #include "etde/estimates.h"
 #include "etde/feature_tracker.h"
+#include "etde/preview_sampler.h"
 
 namespace etde::offline {
 
@@ -40,6 +41,13 @@ Json TracksToJson(const FeatureTracks& tracks);
 // What etde-offline prints: ReportToJson(report) followed by "tracks".
 Json ReportToJson(const FrameReport& report, const FeatureTracks& tracks);
 std::string ReportToJsonLine(const FrameReport& report, const FeatureTracks& tracks);
+// A preview sample (preview_sampler.h) as one JSON object (docs/conventions.md "Preview
+// lines"), written alike by etde-offline --preview and etde-monitor --preview:
+//   {"frame", "stamp_ns" (null without a stamp), "odometer_m", "band_near_m", "band_far_m",
+//    "band_points", "stride", "points": [[x, y, z, intensity], ...]} (camera frame, metres).
+// Each float32 is written as the shortest double text that reads back to it, so two producers
+// of the same points write the same text.
+Json PreviewToJson(const PreviewCloud& preview);
 
 // What a reader of stdout cannot see but a person debugging wants (for stderr): the pose
 // failure reason, a degraded report, a detected feature the class did not take (e.g. the tee

@@ -198,7 +198,7 @@ TEST(Security, SecuredRunGivesTheOfflineReportsAndNoPlaintextReport) {
       30.0))
       << "secured components did not come up; logs in " << dir;
   ASSERT_TRUE(observer.WaitForReportWriters(1, 10.0)) << "logs in " << dir;
-  observer.Pump(2.0);  // authentication handshakes and matching between the components
+  observer.Pump(3.0);  // authentication handshakes and matching between the components
   const pid_t camera =
       procs.StartIn("", EnvOf(Identity(domain, "camera")), "etde-camera",
                     {"--recording", ref.recording, "--wait-readers", "1"}, dir + "/camera.log");

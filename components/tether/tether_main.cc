@@ -155,10 +155,10 @@ int RunTether(const CommonOptions& common, const TetherOptions& o) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "etde-tether: relays etde/report, etde/health, etde/preview from the on-board domain "
-      "(CYCLONEDDS_URI,\n"
-      "--domain) to the surface station's tether domain (--tether-config, --tether-domain), so\n"
-      "no on-board writer has a reader behind the tether and the tether cannot stall the PIG."};
+      "etde-tether: relays etde/report, etde/health and etde/preview from the on-board domain\n"
+      "(CYCLONEDDS_URI, --domain) to the surface station's tether domain (--tether-config,\n"
+      "--tether-domain), so no on-board writer has a reader behind the tether and the tether\n"
+      "cannot stall the PIG."};
   CommonOptions common;
   AddCommonOptions(app, common);
   TetherOptions o;

@@ -4,7 +4,7 @@
 #
 #   OUT/ca.pem, OUT/ca.key          the CA: signs every identity, the governance and permissions
 #   OUT/<name>/cert.pem, key.pem    one identity per component and one for the surface station:
-#                                   camera pose elbow tee monitor relay surface, and bench
+#                                   camera pose elbow tee monitor tether surface, and bench
 #                                   (etde-dds-bench --security: the etde/bench/* topics only)
 #   OUT/governance.xml(.p7s)        what is protected how (signed by the CA, S/MIME)
 #   OUT/permissions.xml(.p7s)       who may publish / subscribe what (signed by the CA)
@@ -33,7 +33,7 @@ set -euo pipefail
 usage() { sed -n '2,/^# Exit codes/p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "make-pki.sh: $*" >&2; exit 2; }
 
-IDENTITIES=(camera pose elbow tee monitor relay surface bench)
+IDENTITIES=(camera pose elbow tee monitor tether surface bench)
 onboard=open
 tether=encrypt
 domains=0-230
@@ -217,7 +217,7 @@ XML
   grant monitor "" "etde/report etde/feature etde/health etde/preview"
   grant surface "" "etde/report etde/feature etde/health etde/preview"
   # The tether relay forwards what the surface may see, and nothing else.
-  grant relay "etde/report etde/feature etde/health etde/preview" "etde/report etde/feature etde/health etde/preview"
+  grant tether "etde/report etde/feature etde/health etde/preview" "etde/report etde/feature etde/health etde/preview"
   # etde-dds-bench --security: its own ping/pong topics, nothing of the system's.
   grant bench "etde/bench/*" "etde/bench/*"
   cat <<XML

@@ -7,9 +7,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -21,6 +23,7 @@
 #include "etde/offline/report_json.h"
 #include "harness.h"
 #include "lab.h"
+#include "packet_capture.h"
 
 namespace etde::dds::test {
 namespace {
@@ -49,14 +52,21 @@ struct Boards {
   std::string dir;
   std::vector<std::string> extra;  // e.g. --set camera.rate_hz=30, given to every component
   std::vector<pid_t> pids;
+  // DDS Security (deploy/security/make-pki.sh output), or empty: every process runs with the
+  // identity named like it (etde-pose: pose), appended to its profile.
+  std::string pki;
 
+  std::string Fragment(const std::string& exe) const {
+    return pki.empty() ? std::string()
+                       : ",file://" + pki + "/" + exe.substr(5) + "/cyclonedds-security.xml";
+  }
   pid_t Start(const std::string& host, const std::string& network, const std::string& exe,
               std::vector<std::string> args, const std::string& log) {
     const int domain = network == "tether" ? lab.tether_domain : lab.onboard_domain;
     args.insert(args.begin(), {"--domain", std::to_string(domain)});
     args.insert(args.end(), extra.begin(), extra.end());
-    const pid_t pid =
-        procs.StartIn(lab.Ns(host), {lab.ProfileEnv(host, network)}, exe, args, dir + "/" + log);
+    const pid_t pid = procs.StartIn(lab.Ns(host), {lab.ProfileEnv(host, network) + Fragment(exe)},
+                                    exe, args, dir + "/" + log);
     pids.push_back(pid);
     return pid;
   }
@@ -66,16 +76,18 @@ struct Boards {
     Start("pig-main", "onboard", "etde-pose", {}, "pose.log");
   }
   void StartTether() {
-    Start("pig-main", "onboard", "etde-tether",
-          {"--tether-config", lab.Profile("pig-main", "tether"), "--tether-domain",
-           std::to_string(lab.tether_domain)},
-          "tether.log");
+    Start(
+        "pig-main", "onboard", "etde-tether",
+        {"--tether-config", "file://" + lab.Profile("pig-main", "tether") + Fragment("etde-tether"),
+         "--tether-domain", std::to_string(lab.tether_domain)},
+        "tether.log");
   }
   pid_t StartMonitor(const std::string& host, const std::string& network, const std::string& name) {
-    return Start(host, network, "etde-monitor",
-                 {"--plain", "--reports", dir + "/" + name + "_reports.jsonl", "--events",
-                  dir + "/" + name + "_events.jsonl"},
-                 name + "_monitor.log");
+    return Start(
+        host, network, "etde-monitor",
+        {"--plain", "--reports", dir + "/" + name + "_reports.jsonl", "--events",
+         dir + "/" + name + "_events.jsonl", "--preview", dir + "/" + name + "_preview.jsonl"},
+        name + "_monitor.log");
   }
 };
 
@@ -127,7 +139,7 @@ TEST(Multihost, AcrossBoardsEqualsOffline) {
     Lab lab("mha", dir);
     ASSERT_EQ(lab.error(), "");
     ProcessGroup procs;
-    Boards boards{lab, procs, dir, {}, {}};
+    Boards boards{lab, procs, dir, {}, {}, {}};
     boards.StartWorkers();
     boards.StartTether();
     boards.StartMonitor("surface", "tether", "surface");
@@ -166,23 +178,30 @@ TEST(Multihost, AcrossBoardsEqualsOffline) {
           << "frame " << i;
     }
     // Bytes: the work items went pig-main -> pig-aux; the frames stayed on pig-main; the
-    // tether carried reports and health only, less than one frame in the whole run.
+    // tether carried reports, health and the <= 1 Hz preview only, less than one frame in the
+    // whole run.
     const std::uint64_t frames = ref.reports.size();
     const std::uint64_t onboard_tx = onboard1.tx - onboard0.tx;
     const std::uint64_t tether_bytes = (tether1.tx - tether0.tx) + (tether1.rx - tether0.rx);
+    // The previews' payload (PreviewCloud: 68 B + 16 B per point), as the monitor received them.
+    std::uint64_t preview_bytes = 0;
+    for (const auto& line : ReadLines(dir + "/surface_preview.jsonl"))
+      preview_bytes += 68 + 16 * json::parse(line)["points"].size();
     std::printf(
         "frames %llu (%llu B each): on-board pig-main->pig-aux %llu B (%.0f B/frame), "
-        "tether both ways %llu B (%.0f B/frame)\n",
+        "tether both ways %llu B (%.0f B/frame), of which preview payload %llu B\n",
         static_cast<unsigned long long>(frames),
         static_cast<unsigned long long>(kFrameBytes160x120),
         static_cast<unsigned long long>(onboard_tx),
         static_cast<double>(onboard_tx) / static_cast<double>(frames),
         static_cast<unsigned long long>(tether_bytes),
-        static_cast<double>(tether_bytes) / static_cast<double>(frames));
+        static_cast<double>(tether_bytes) / static_cast<double>(frames),
+        static_cast<unsigned long long>(preview_bytes));
     EXPECT_GT(onboard_tx, frames * 2 * 1000) << "work items (two per frame) did not cross";
     EXPECT_LT(onboard_tx, frames * kFrameBytes160x120 / 2) << "frames crossed the on-board link";
     EXPECT_LT(tether_bytes, kFrameBytes160x120) << "something frame-sized crossed the tether";
-    EXPECT_LT(tether_bytes, onboard_tx / 4);
+    EXPECT_LT(tether_bytes - std::min(tether_bytes, preview_bytes), onboard_tx / 4)
+        << "reports and health took more than a quarter of the work items' bytes";
   }
 }
 
@@ -226,7 +245,7 @@ TEST(Multihost, OnboardLinkLostDegradesThenRecovers) {
   Lab lab("mhc", dir);
   ASSERT_EQ(lab.error(), "");
   ProcessGroup procs;
-  Boards boards{lab, procs, dir, {}, {}};
+  Boards boards{lab, procs, dir, {}, {}, {}};
   boards.StartWorkers();
   boards.StartMonitor("pig-main", "onboard", "pigmain");
   ASSERT_TRUE(WaitFor(
@@ -317,7 +336,7 @@ TEST(Multihost, TetherCannotStallThePig) {
   ProcessGroup procs;
   // 10 Hz (config/etde.yaml): EDE and TDE have 100 ms per item, so a degraded report would be
   // the tether's doing, not the shared machine's load (the bench measures 30 Hz).
-  Boards boards{lab, procs, dir, {}, {}};
+  Boards boards{lab, procs, dir, {}, {}, {}};
   boards.StartWorkers();
   boards.StartTether();
   boards.StartMonitor("pig-main", "onboard", "pigmain");  // the on-board record
@@ -420,6 +439,89 @@ TEST(Multihost, TetherCannotStallThePig) {
       static_cast<double>(back.front()["received_ns"].get<std::int64_t>() - t_restore) * 1e-9;
   std::printf("surface: first report %.0f ms after the tether came back\n", back_s * 1e3);
   EXPECT_LE(back_s, 2.0);
+}
+
+// 4 (Security, issue 10): the split pipeline with every process under its own DDS Security
+// identity (deploy/security/make-pki.sh: tether topics encrypted, on-board open) gives the same
+// reports at the surface, and the tether carries no plaintext report or preview: no frame's
+// capture stamp (a field of both) in the bytes captured on the surface's tether0, while the
+// same stamps are all in the on-board link's plaintext work items (the capture's control).
+TEST(Multihost, SecuredAcrossBoardsNoPlaintextOnTheTether) {
+  const std::string dir = TempDir("multihost_secured");
+  const OfflineReference ref = MakeOfflineReference(dir, kElbowApproach);
+  ASSERT_EQ(ref.error, "");
+  const std::string pki = dir + "/pki";
+  ASSERT_EQ(std::system((SourceDir() + "/deploy/security/make-pki.sh " + pki + " >" + dir +
+                         "/make-pki.log 2>&1")
+                            .c_str()),
+            0)
+      << "see " << dir << "/make-pki.log";
+  std::vector<std::int64_t> stamps;  // the recording's capture stamps (frames.csv, last column)
+  for (const auto& line : ReadLines(ref.recording + "/frames.csv")) {
+    const std::string last = line.substr(line.rfind(',') + 1);
+    if (!last.empty() && std::isdigit(static_cast<unsigned char>(last[0])))
+      stamps.push_back(std::stoll(last));
+  }
+  ASSERT_EQ(stamps.size(), ref.reports.size());
+  std::vector<pid_t> pids;
+  {
+    Lab lab("mhs", dir);
+    ASSERT_EQ(lab.error(), "");
+    ProcessGroup procs;
+    Boards boards{lab, procs, dir, {}, {}, pki};
+    PacketCapture tether(lab.Ns("surface"), "tether0");
+    PacketCapture onboard(lab.Ns("pig-aux"), "onboard0");
+    ASSERT_EQ(tether.error(), "");
+    ASSERT_EQ(onboard.error(), "");
+    boards.StartWorkers();
+    boards.StartTether();
+    boards.StartMonitor("surface", "tether", "surface");
+    ASSERT_TRUE(WaitFor(
+        [&] {
+          return SawAll(dir, "surface", {"pose", "elbow", "tee", "tether"});
+        },
+        40.0))
+        << "the secured surface monitor did not see every component; logs in " << dir;
+    Sleep(3.0);  // authentication handshakes, then the report endpoints match
+    const pid_t camera =
+        boards.Start("pig-main", "onboard", "etde-camera",
+                     {"--recording", ref.recording, "--wait-readers", "1"}, "camera.log");
+    ASSERT_TRUE(WaitFor(
+        [&] { return ReadLines(dir + "/surface_reports.jsonl").size() >= ref.reports.size(); },
+        30.0 + 0.1 * static_cast<double>(ref.reports.size())))
+        << "the surface got " << ReadLines(dir + "/surface_reports.jsonl").size() << " of "
+        << ref.reports.size() << " reports; logs in " << dir;
+    EXPECT_EQ(procs.Wait(camera, 10.0), 0);
+    Sleep(1.5);  // at least one preview sample after the last report
+    tether.Stop();
+    onboard.Stop();
+    procs.StopAll();
+    pids = boards.pids;
+    EXPECT_EQ(lab.DownAndCheck(pids), "");
+
+    const std::vector<json> got = Reports(dir, "surface");
+    ASSERT_GE(got.size(), ref.reports.size());
+    for (std::size_t i = 0; i < ref.reports.size(); ++i) {
+      json r = got[i];
+      EXPECT_FALSE(r["degraded"].get<bool>()) << "frame " << r["frame"];
+      for (const char* k : {"degraded", "pose_held", "latency_ms", "received_ns"}) r.erase(k);
+      EXPECT_EQ(offline::CompareReportJson(json::parse(ref.reports[i]), r, 1e-6), "")
+          << "frame " << i;
+    }
+    std::size_t on_tether = 0, on_board = 0;
+    for (const std::int64_t s : stamps) {
+      on_tether += tether.Contains(&s, sizeof s);
+      on_board += onboard.Contains(&s, sizeof s);
+    }
+    std::printf(
+        "captured tether %zu datagrams (%zu B), on-board %zu (%zu B): frame stamps in "
+        "plaintext on the tether %zu of %zu, on board %zu of %zu\n",
+        tether.datagrams(), tether.bytes(), onboard.datagrams(), onboard.bytes(), on_tether,
+        stamps.size(), on_board, stamps.size());
+    EXPECT_GT(tether.bytes(), 10000u) << "nothing crossed the tether";
+    EXPECT_GE(on_board * 10, stamps.size() * 9) << "the on-board capture missed the work items";
+    EXPECT_EQ(on_tether, 0u) << "a report or preview crossed the tether in plaintext";
+  }
 }
 
 }  // namespace

@@ -7,20 +7,12 @@
 //    discovers no etde endpoint (no reader or writer: only the plaintext participant
 //    announcements, SPDP, which the specification leaves unprotected) and receives nothing;
 //  - the monitor's identity may not create a writer on etde/work/* or etde/report.
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <linux/if_packet.h>
-#include <net/ethernet.h>
-#include <net/if.h>
-#include <netinet/ip.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -28,71 +20,10 @@
 
 #include "etde/offline/report_json.h"
 #include "harness.h"
+#include "packet_capture.h"
 
 namespace etde::dds::test {
 namespace {
-
-// Every UDP datagram received on `lo` while it runs (as root: AF_PACKET needs CAP_NET_RAW).
-class LoopbackCapture {
- public:
-  LoopbackCapture() {
-    fd_ = socket(AF_PACKET, SOCK_DGRAM, htons(ETH_P_IP));
-    if (fd_ < 0) {
-      error_ = std::string("AF_PACKET socket: ") + std::strerror(errno);
-      return;
-    }
-    const int size = 64 << 20;
-    setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &size, sizeof size);
-    sockaddr_ll addr{};
-    addr.sll_family = AF_PACKET;
-    addr.sll_protocol = htons(ETH_P_IP);
-    addr.sll_ifindex = static_cast<int>(if_nametoindex("lo"));
-    if (bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-      error_ = std::string("binding to lo: ") + std::strerror(errno);
-      return;
-    }
-    timeval tv{0, 100000};
-    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    thread_ = std::thread([this] { Run(); });
-  }
-  ~LoopbackCapture() { Stop(); }
-  void Stop() {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
-    if (fd_ >= 0) close(fd_);
-    fd_ = -1;
-  }
-  const std::string& error() const { return error_; }
-  std::size_t bytes() const { return data_.size(); }
-  std::size_t datagrams() const { return datagrams_; }
-  bool Contains(const void* pattern, std::size_t n) const {
-    const auto* p = static_cast<const unsigned char*>(pattern);
-    return std::search(data_.begin(), data_.end(), p, p + n) != data_.end();
-  }
-
- private:
-  void Run() {
-    std::vector<unsigned char> buf(1 << 16);
-    while (!stop_) {
-      sockaddr_ll from{};
-      socklen_t len = sizeof from;
-      const ssize_t n =
-          recvfrom(fd_, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
-      if (n <= 0) continue;
-      if (from.sll_pkttype == PACKET_OUTGOING) continue;  // lo shows each packet twice
-      const auto* ip = reinterpret_cast<const iphdr*>(buf.data());
-      if (static_cast<std::size_t>(n) < sizeof(iphdr) || ip->protocol != IPPROTO_UDP) continue;
-      data_.insert(data_.end(), buf.begin(), buf.begin() + n);
-      ++datagrams_;
-    }
-  }
-  int fd_ = -1;
-  std::string error_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-  std::vector<unsigned char> data_;
-  std::size_t datagrams_ = 0;
-};
 
 std::string Shell(const std::string& command, const std::string& log) {
   const int rc = std::system((command + " >" + log + " 2>&1").c_str());
@@ -179,7 +110,7 @@ TEST(Security, SecuredRunGivesTheOfflineReportsAndNoPlaintextReport) {
   const std::string dir = TempDir("security_run");
   const OfflineReference ref = MakeOfflineReference(dir, kElbowApproach);
   ASSERT_EQ(ref.error, "");
-  LoopbackCapture capture;
+  PacketCapture capture("", "lo");
 
   setenv("CYCLONEDDS_URI", Identity(domain, "surface").c_str(), 1);  // the test: a surface tool
   Observer observer(domain.domain);
@@ -222,8 +153,7 @@ TEST(Security, SecuredRunGivesTheOfflineReportsAndNoPlaintextReport) {
   ASSERT_EQ(monitor_reports.size(), ref.reports.size());
   for (std::size_t i = 0; i < ref.reports.size(); ++i) {
     nlohmann::json m = nlohmann::json::parse(monitor_reports[i]);
-    m.erase("degraded");
-    m.erase("pose_held");
+    for (const char* k : {"degraded", "pose_held", "latency_ms", "received_ns"}) m.erase(k);
     EXPECT_EQ(offline::CompareReportJson(nlohmann::json::parse(ref.reports[i]), m, 1e-6), "")
         << "monitor, frame " << i;
   }

@@ -12,6 +12,23 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(ETDE_WERROR "Treat warnings as errors" OFF)
 option(ETDE_BUILD_TESTS "Build the tests" ON)
+# The on-board half only (the ARM targets, deploy/toolchains): core, etde_io without PCL,
+# etde-camera, etde-pose, etde-elbow, etde-tee, etde-offline, the pipeline benchmark and their
+# tests. The surface and tool executables stay x86-only (deploy/README.md says which and why).
+option(ETDE_ONBOARD_ONLY "Build only the on-board executables and their tests" OFF)
+if(ETDE_ONBOARD_ONLY)
+  set(_etde_pcl_default OFF)
+else()
+  set(_etde_pcl_default ON)
+endif()
+option(ETDE_WITH_PCL "PCL for PLY recordings and the RANSAC baseline" ${_etde_pcl_default})
+if(ETDE_ONBOARD_ONLY AND ETDE_WITH_PCL)
+  message(FATAL_ERROR "ETDE_ONBOARD_ONLY builds without PCL; do not set ETDE_WITH_PCL with it")
+endif()
+if(NOT ETDE_ONBOARD_ONLY AND NOT ETDE_WITH_PCL)
+  message(FATAL_ERROR "the full build needs PCL (the RANSAC baseline); ETDE_WITH_PCL=OFF is "
+                      "for ETDE_ONBOARD_ONLY")
+endif()
 
 # Every project target links this for the warning set (-Werror in CI via tools/etde test).
 add_library(etde_warnings INTERFACE)

@@ -1,9 +1,13 @@
 # Libraries and executables around the core: recording/config I/O, simulator, offline runner,
 # evaluation, benchmarks. (The driver script tools/etde needs no build.)
+# The on-board build (ETDE_ONBOARD_ONLY) keeps io, sim (the camera's scenes), offline and the
+# pipeline benchmark; inspect and eval are surface tools and need the PCL baseline.
 add_subdirectory(io)
-add_subdirectory(inspect)
 add_subdirectory(sim)
 add_subdirectory(offline)
-add_subdirectory(eval)
 add_subdirectory(bench)
-add_subdirectory(deploy)
+if(NOT ETDE_ONBOARD_ONLY)
+  add_subdirectory(deploy)
+  add_subdirectory(inspect)
+  add_subdirectory(eval)
+endif()

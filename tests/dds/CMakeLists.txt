@@ -3,6 +3,12 @@
 etde_add_test(test_dds_convert SOURCES convert_test.cc LIBS etde_dds LABELS dds)
 etde_add_test(test_dds_report_assembler SOURCES report_assembler_test.cc LIBS etde_dds LABELS dds)
 
+# The on-board build (ETDE_ONBOARD_ONLY) stops here: the multi-process tests start the x86
+# component set; tests/cross runs the target's etde-pose against it instead.
+if(ETDE_ONBOARD_ONLY)
+  return()
+endif()
+
 add_library(etde_dds_test_harness STATIC harness.cc)
 target_include_directories(etde_dds_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(etde_dds_test_harness PUBLIC etde_dds PRIVATE etde_warnings)

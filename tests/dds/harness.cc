@@ -25,9 +25,19 @@ pid_t ProcessGroup::Start(const std::string& exe, const std::vector<std::string>
 pid_t ProcessGroup::StartIn(const std::string& netns, const std::vector<std::string>& env,
                             const std::string& exe, const std::vector<std::string>& args,
                             const std::string& log) {
-  const std::string path = BinDir() + "/" + exe;
-  std::vector<std::string> argv_s = {path};
+  std::vector<std::string> argv_s = {BinDir() + "/" + exe};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
+  return StartArgv(netns, env, argv_s, log);
+}
+
+pid_t ProcessGroup::StartCommand(const std::vector<std::string>& argv, const std::string& log) {
+  return StartArgv("", {}, argv, log);
+}
+
+pid_t ProcessGroup::StartArgv(const std::string& netns, const std::vector<std::string>& env,
+                              const std::vector<std::string>& argv_in, const std::string& log) {
+  std::vector<std::string> argv_s = argv_in;
+  const std::string path = argv_s.at(0);
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
   argv.push_back(nullptr);

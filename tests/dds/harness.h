@@ -27,6 +27,9 @@ class ProcessGroup {
   pid_t StartIn(const std::string& netns, const std::vector<std::string>& env,
                 const std::string& exe, const std::vector<std::string>& args,
                 const std::string& log);
+  // Starts `argv`: argv[0] is a path (not looked up in PATH), another build's executable or an
+  // emulator running one.
+  pid_t StartCommand(const std::vector<std::string>& argv, const std::string& log);
   void Kill(pid_t pid, int sig);
   // Waits up to `timeout_s` for `pid` to exit; returns its exit code, or -1 on timeout, or
   // 128 + signal when it was killed.
@@ -36,6 +39,8 @@ class ProcessGroup {
   void StopAll();
 
  private:
+  pid_t StartArgv(const std::string& netns, const std::vector<std::string>& env,
+                  const std::vector<std::string>& argv, const std::string& log);
   std::map<pid_t, bool> children_;  // pid -> still to reap
 };
 

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "etde/io/errors.h"
 
@@ -26,6 +27,15 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// Every format this build writes and reads: PLY needs PCL, which the on-board build
+// (ETDE_ONBOARD_ONLY) has not (then PlyIsRefusedWithAClearError).
+const std::vector<CloudFormat> kFormats = {CloudFormat::kPcdBinary, CloudFormat::kPcdAscii,
+                                           CloudFormat::kPcdBinaryCompressed,
+#ifdef ETDE_IO_HAVE_PLY
+                                           CloudFormat::kPly
+#endif
+};
 
 // A frame with random points (full float precision), every 7th point invalid (NaN).
 Frame MakeFrame(std::uint32_t width, std::uint32_t height, std::uint64_t index) {
@@ -148,21 +158,17 @@ TEST_P(RoundTrip, WriteThenReadGivesTheSameFrames) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllFormats, RoundTrip,
-    ::testing::Combine(::testing::Values(CloudFormat::kPcdBinary, CloudFormat::kPcdAscii,
-                                         CloudFormat::kPcdBinaryCompressed, CloudFormat::kPly),
-                       ::testing::Bool()),
-    [](const ::testing::TestParamInfo<RoundTripParam>& info) {
-      return std::string(CloudFormatName(std::get<0>(info.param))) +
-             (std::get<1>(info.param) ? "_organized" : "_unorganized");
-    });
+INSTANTIATE_TEST_SUITE_P(AllFormats, RoundTrip,
+                         ::testing::Combine(::testing::ValuesIn(kFormats), ::testing::Bool()),
+                         [](const ::testing::TestParamInfo<RoundTripParam>& info) {
+                           return std::string(CloudFormatName(std::get<0>(info.param))) +
+                                  (std::get<1>(info.param) ? "_organized" : "_unorganized");
+                         });
 
 TEST_F(TempDir, AllInvalidFrameKeepsItsSize) {
   Frame f = MakeFrame(8, 6, 0);
   for (PointXYZI& p : f.points) p = {kNaN, kNaN, kNaN, 0.0f};
-  for (CloudFormat format : {CloudFormat::kPcdBinary, CloudFormat::kPcdAscii,
-                             CloudFormat::kPcdBinaryCompressed, CloudFormat::kPly}) {
+  for (CloudFormat format : kFormats) {
     const fs::path file = dir_ / ("all_nan." + std::string(CloudFileExtension(format)));
     WriteCloudFile(file, f, format);
     Frame back;
@@ -235,6 +241,7 @@ TEST_F(TempDir, OpticalRecordingIsConvertedToCameraOnRead) {
   EXPECT_EQ(frame.meta.gravity, Eigen::Vector3d(0, 1, 0));
 }
 
+#ifdef ETDE_IO_HAVE_PLY
 TEST_F(TempDir, WritingInOpticalStoresOpticalAndReadsBackCamera) {
   Frame camera = MakeFrame(8, 6, 0);
   camera.points[0] = {2.0f, 0.5f, 0.25f, 3.0f};  // X forward, Y right, Z down
@@ -257,6 +264,7 @@ TEST_F(TempDir, WritingInOpticalStoresOpticalAndReadsBackCamera) {
   EXPECT_TRUE(SamePoints(back, camera));
   EXPECT_EQ(back.meta.gravity, camera.meta.gravity);
 }
+#endif  // ETDE_IO_HAVE_PLY
 
 // --------------------------------------------------------------------------------------------
 // Bad cloud files
@@ -378,6 +386,7 @@ TEST_F(BadCloud, ForeignFieldOrderIsRead) {
   EXPECT_FALSE(f.points[1].valid());
 }
 
+#ifdef ETDE_IO_HAVE_PLY
 TEST_F(BadCloud, AsciiPlyFromAnotherToolIsReadAndCheckedForLength) {
   const std::string header =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
@@ -404,6 +413,18 @@ TEST_F(BadCloud, TruncatedAndGarbagePly) {
   WriteText(dir_ / "g.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n");
   EXPECT_THAT(ReadError(dir_ / "g.ply"), HasSubstr("g.ply: PLY header has no end_header"));
 }
+#else
+TEST_F(BadCloud, PlyIsRefusedWithAClearError) {
+  EXPECT_THAT(
+      IoErrorOf([&] { WriteCloudFile(dir_ / "a.ply", MakeFrame(4, 3, 0), CloudFormat::kPly); }),
+      HasSubstr("a.ply: PLY is not supported in this build"));
+  WriteText(dir_ / "b.ply",
+            "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+            "property float y\nproperty float z\nproperty float intensity\n"
+            "end_header\n1 2 3 4\n");
+  EXPECT_THAT(ReadError(dir_ / "b.ply"), HasSubstr("b.ply: PLY is not supported in this build"));
+}
+#endif  // ETDE_IO_HAVE_PLY
 
 // --------------------------------------------------------------------------------------------
 // Bad frames.csv

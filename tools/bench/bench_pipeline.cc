@@ -10,8 +10,18 @@
 //       around those frames; run it as
 //         valgrind --tool=callgrind --instr-atstart=no bench_pipeline --callgrind_frames=50
 //       and divide the reported "Collected" Ir by N for instructions per frame.
+//   bench_pipeline --write_frames=DIR      writes the frames as a recording (PCD binary)
+//   bench_pipeline --frames_dir=DIR ...    reads them from DIR instead of rendering them: under an
+//       emulator (tools/bench/count-instructions) rendering would cost far more than the frames
+//       measured, and every architecture then processes the very same frames.
 #include <benchmark/benchmark.h>
+#if __has_include(<valgrind/callgrind.h>)
 #include <valgrind/callgrind.h>
+#else  // a target without Valgrind's headers: there is no callgrind to tell (count-instructions)
+#define CALLGRIND_ZERO_STATS
+#define CALLGRIND_START_INSTRUMENTATION
+#define CALLGRIND_STOP_INSTRUMENTATION
+#endif
 
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +32,7 @@
 
 #include "etde/elbow_estimator.h"
 #include "etde/feature_tracker.h"
+#include "etde/io/recording.h"
 #include "etde/partition.h"
 #include "etde/pipeline.h"
 #include "etde/pose_estimator.h"
@@ -31,42 +42,60 @@
 namespace etde {
 namespace {
 
+std::string g_frames_dir;  // --frames_dir: read the frames from this recording
+
+std::vector<Frame> RenderFrames() {
+  const Params params;
+  PipePose pose = test::AxisPose(0.2421);
+  pose.roll = DegToRad(30.0);
+  pose.pitch = DegToRad(1.0);
+  pose.yaw = DegToRad(-1.0);
+  pose.dy = 0.01;
+  pose.dz = -0.01;
+  std::vector<test::TubeScene> scenes;
+  test::ElbowGeometry straight;
+  straight.start_x = 40.0;
+  scenes.push_back(test::MakeElbowScene(straight));
+  test::ElbowGeometry elbow;
+  elbow.start_x = 1.25;
+  elbow.theta = DegToRad(30.0);
+  scenes.push_back(test::MakeElbowScene(elbow));
+  elbow.start_x = 1.4;
+  elbow.bend_angle = DegToRad(45.0);
+  elbow.theta = DegToRad(-100.0);
+  scenes.push_back(test::MakeElbowScene(elbow));
+  test::TeeGeometry tee;
+  tee.start_x = 1.35;
+  scenes.push_back(test::MakeTeeScene(tee));
+  tee.theta = DegToRad(135.0);
+  tee.branch_radius = 0.15;
+  scenes.push_back(test::MakeTeeScene(tee));
+  std::vector<Frame> out(scenes.size());
+  for (std::size_t k = 0; k < scenes.size(); ++k) {
+    test::RenderScene(scenes[k], params.camera, pose, out[k], 0.005, 100 + k);
+    out[k].meta.index = k;
+    out[k].meta.gravity = pose.Rotation().transpose() * Eigen::Vector3d::UnitZ();
+  }
+  return out;
+}
+
 const std::vector<Frame>& Frames() {
   static const std::vector<Frame> frames = [] {
-    const Params params;
-    PipePose pose = test::AxisPose(0.2421);
-    pose.roll = DegToRad(30.0);
-    pose.pitch = DegToRad(1.0);
-    pose.yaw = DegToRad(-1.0);
-    pose.dy = 0.01;
-    pose.dz = -0.01;
-    std::vector<test::TubeScene> scenes;
-    test::ElbowGeometry straight;
-    straight.start_x = 40.0;
-    scenes.push_back(test::MakeElbowScene(straight));
-    test::ElbowGeometry elbow;
-    elbow.start_x = 1.25;
-    elbow.theta = DegToRad(30.0);
-    scenes.push_back(test::MakeElbowScene(elbow));
-    elbow.start_x = 1.4;
-    elbow.bend_angle = DegToRad(45.0);
-    elbow.theta = DegToRad(-100.0);
-    scenes.push_back(test::MakeElbowScene(elbow));
-    test::TeeGeometry tee;
-    tee.start_x = 1.35;
-    scenes.push_back(test::MakeTeeScene(tee));
-    tee.theta = DegToRad(135.0);
-    tee.branch_radius = 0.15;
-    scenes.push_back(test::MakeTeeScene(tee));
-    std::vector<Frame> out(scenes.size());
-    for (std::size_t k = 0; k < scenes.size(); ++k) {
-      test::RenderScene(scenes[k], params.camera, pose, out[k], 0.005, 100 + k);
-      out[k].meta.index = k;
-      out[k].meta.gravity = pose.Rotation().transpose() * Eigen::Vector3d::UnitZ();
-    }
+    if (g_frames_dir.empty()) return RenderFrames();
+    io::RecordingReader reader(g_frames_dir);
+    std::vector<Frame> out(reader.size());
+    for (std::size_t k = 0; k < out.size(); ++k) reader.Read(k, out[k]);
     return out;
   }();
   return frames;
+}
+
+int WriteFrames(const std::string& dir) {
+  io::RecordingWriter writer(dir);
+  const std::vector<Frame> frames = RenderFrames();
+  for (const Frame& f : frames) writer.Write(f);
+  std::printf("wrote %zu frames to %s\n", frames.size(), dir.c_str());
+  return 0;
 }
 
 Params WithSkip(int point_skip) {
@@ -259,9 +288,14 @@ int RunForCallgrind(int frames_to_run, int point_skip) {
 
 int main(int argc, char** argv) {
   int callgrind_frames = 0, callgrind_skip = 8;
+  std::string write_frames;
   std::vector<char*> rest;
   for (int i = 0; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--callgrind_frames=", 19) == 0) {
+    if (std::strncmp(argv[i], "--frames_dir=", 13) == 0) {
+      etde::g_frames_dir = argv[i] + 13;
+    } else if (std::strncmp(argv[i], "--write_frames=", 15) == 0) {
+      write_frames = argv[i] + 15;
+    } else if (std::strncmp(argv[i], "--callgrind_frames=", 19) == 0) {
       callgrind_frames = std::atoi(argv[i] + 19);
       if (callgrind_frames <= 0) {
         std::fprintf(stderr, "bench_pipeline: --callgrind_frames needs a positive count\n");
@@ -279,9 +313,18 @@ int main(int argc, char** argv) {
             "bench_pipeline: per-frame RT-ETDE pipeline benchmark.\n"
             "  --callgrind_frames=N [--callgrind_point_skip=K]  run N frames for callgrind\n"
             "    (valgrind --tool=callgrind --instr-atstart=no bench_pipeline ...)\n"
+            "  --write_frames=DIR  write the benchmark's frames as a recording and exit\n"
+            "  --frames_dir=DIR    read them from there instead of rendering them\n"
             "Google Benchmark flags follow.\n");
       rest.push_back(argv[i]);
     }
+  }
+  try {
+    if (!write_frames.empty()) return etde::WriteFrames(write_frames);
+    if (!etde::g_frames_dir.empty()) etde::Frames();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_pipeline: %s\n", e.what());
+    return 1;
   }
   if (callgrind_frames > 0) return etde::RunForCallgrind(callgrind_frames, callgrind_skip);
   int rest_argc = static_cast<int>(rest.size());

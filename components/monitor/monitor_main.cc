@@ -358,7 +358,7 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
   etde_msg_FrameReport report_msg{};
   etde_msg_Health health_msg{};
   etde_msg_FeatureTracks feature_msg{};
-  std::optional<etde::FeatureTracks> tracks;  // the latest
+  std::optional<etde::FeatureTracks> tracks;                // the latest
   std::map<std::uint32_t, etde::TrackStatus> track_status;  // for the track events
   etde_msg_PreviewCloud preview_msg{};
   PreviewView preview;
@@ -454,9 +454,8 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
         const auto it = track_status.find(t.id);
         if (it != track_status.end() && it->second == t.status) continue;
         track_status[t.id] = t.status;
-        Json e = {{"event", "track"},
-                  {"frame", tracks->frame_index},
-                  {"odometer_m", tracks->odometer_m}};
+        Json e = {
+            {"event", "track"}, {"frame", tracks->frame_index}, {"odometer_m", tracks->odometer_m}};
         e["track"] = etde::offline::TracksToJson(*tracks)[static_cast<std::size_t>(i)];
         events.Write(e, plain);
         if (t.status == etde::TrackStatus::kClosed) track_status.erase(t.id);
@@ -516,7 +515,8 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
           last ? std::string(etde::ToString(last->pipe_type)).c_str() : "-", latency_ms,
           tracks ? tracks->count : 0);
       for (int i = 0; tracks && i < tracks->count; ++i)
-        std::printf("track %s\n", DescribeTrack(tracks->tracks[static_cast<std::size_t>(i)]).c_str());
+        std::printf("track %s\n",
+                    DescribeTrack(tracks->tracks[static_cast<std::size_t>(i)]).c_str());
       std::fflush(stdout);
       last_status_ns = now;
     }

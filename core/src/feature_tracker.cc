@@ -21,10 +21,14 @@ double WrapAngle(double a) {
 const SigmaModel& ModelOf(const TrackerParams& p, TrackKind kind, int parameter) {
   const bool elbow = kind == TrackKind::kElbow;
   switch (parameter) {
-    case kTheta: return elbow ? p.elbow_theta : p.tee_theta;
-    case kRadius: return elbow ? p.elbow_radius : p.tee_radius;
-    case kDistance: return elbow ? p.elbow_distance : p.tee_distance;
-    default: return elbow ? p.elbow_length : p.tee_length;
+    case kTheta:
+      return elbow ? p.elbow_theta : p.tee_theta;
+    case kRadius:
+      return elbow ? p.elbow_radius : p.tee_radius;
+    case kDistance:
+      return elbow ? p.elbow_distance : p.tee_distance;
+    default:
+      return elbow ? p.elbow_length : p.tee_length;
   }
 }
 
@@ -53,9 +57,12 @@ std::string_view ToString(TrackKind kind) {
 
 std::string_view ToString(TrackStatus status) {
   switch (status) {
-    case TrackStatus::kTentative: return "tentative";
-    case TrackStatus::kConfirmed: return "confirmed";
-    case TrackStatus::kClosed: return "closed";
+    case TrackStatus::kTentative:
+      return "tentative";
+    case TrackStatus::kConfirmed:
+      return "confirmed";
+    case TrackStatus::kClosed:
+      return "closed";
   }
   return "tentative";
 }
@@ -109,7 +116,7 @@ int FeatureTracker::Associate(const Measurement& m) const {
     // The camera is at or inside this feature: whatever is detected of its kind is this one seen
     // from too near (not fused), unless it lies clearly beyond the feature's assumed end.
     if (Inside(s, m.odometer_m)) {
-      const double end = s.length.known                            ? s.length.x
+      const double end = s.length.known ? s.length.x
                          : s.radius.known && m.kind == TrackKind::kElbow
                              ? s.radius.x * std::numbers::pi / 2.0
                              : 0.0;
@@ -117,26 +124,25 @@ int FeatureTracker::Associate(const Measurement& m) const {
       if (!m.distance || *m.distance < pred + end + p_.close_margin_m) return i;
       continue;
     }
-    // The Mahalanobis distance of the detection's Δx to the track's prediction; θ when either
-    // lacks Δx (θ alone would let one noisy direction split a feature in two).
+    // The Mahalanobis distance of the detection's Δx to the track's prediction, gated. Without
+    // Δx on either side θ only ranks the candidates, ungated: a detection that lacks Δx has too
+    // little of the feature in view for its θ to tell features apart (measured: 4° apart on
+    // consecutive frames of one elbow at 160 × 120), and gating it would split one feature in
+    // two. Nothing to compare at all: the track of its kind takes it.
     double d2 = 0.0;
-    bool compared = false;
     if (m.distance && s.start.known) {
       const double nu = *m.distance - PredictedDistance(s, m.odometer_m);
       const double sigma = SigmaOf(m, kDistance, *m.distance, 1.0);
       const double floor = FloorOf(p_, m.kind, kDistance, 1.0);
       d2 = nu * nu / (s.start.p + floor * floor + sigma * sigma);
-      compared = true;
+      if (d2 > gate_) continue;
     } else if (m.theta && s.theta.known) {
       const double nu = WrapAngle(*m.theta - s.theta.x);
       const double d = m.distance ? *m.distance : PredictedDistance(s, m.odometer_m);
       const double sigma = SigmaOf(m, kTheta, d, 1.0);
       const double floor = FloorOf(p_, m.kind, kTheta, 1.0);
       d2 = nu * nu / (s.theta.p + floor * floor + sigma * sigma);
-      compared = true;
     }
-    // Nothing to compare (no Δx and no θ on one side): the track of its kind takes it.
-    if (compared && d2 > gate_) continue;
     if (best < 0 || d2 < best_d2) {
       best = i;
       best_d2 = d2;

@@ -110,8 +110,8 @@ void Visit(TeeParams& p, ParamVisitor& v) {
          "outer outliers this near bands.etde_far_m mean the branch is cut off: unknown");
 }
 
-// One SigmaModel as four keys: NAME_sigma, NAME_sigma_per_m, NAME_sigma_edge, NAME_floor (with `unit` appended,
-// or as angles in degrees when `angle`).
+// One SigmaModel as four keys: NAME_sigma, NAME_sigma_per_m, NAME_sigma_edge, NAME_floor (with
+// `unit` appended, or as angles in degrees when `angle`).
 void VisitSigma(std::string_view name, SigmaModel& m, bool angle, std::string_view unit,
                 ParamVisitor& v) {
   const std::string base(name);

@@ -71,7 +71,8 @@ FrameReport TeeFrame(std::uint64_t k, double odometer, double theta, double radi
 
 const FeatureTrack* Find(const FeatureTracks& t, std::uint32_t id) {
   for (int i = 0; i < t.count; ++i)
-    if (t.tracks[static_cast<std::size_t>(i)].id == id) return &t.tracks[static_cast<std::size_t>(i)];
+    if (t.tracks[static_cast<std::size_t>(i)].id == id)
+      return &t.tracks[static_cast<std::size_t>(i)];
   return nullptr;
 }
 
@@ -166,7 +167,8 @@ TEST(FeatureTracker, OutlierIsGatedAndRepeatedOutliersReinitialise) {
   Params params = TestParams();
   params.tracker.max_rejections = 3;
   FeatureTracker tracker(params);
-  for (int k = 0; k < 4; ++k) tracker.Update(ElbowFrame(k, 5.0 + 0.1 * k, 0.5, 0.76, 1.8 - 0.1 * k));
+  for (int k = 0; k < 4; ++k)
+    tracker.Update(ElbowFrame(k, 5.0 + 0.1 * k, 0.5, 0.76, 1.8 - 0.1 * k));
   const FeatureTrack before = tracker.tracks().tracks[0];
   // R = 3.8 m is ~50 σ off: gated out, nothing else changes but the counters.
   const FeatureTrack& after = tracker.Update(ElbowFrame(4, 5.4, 0.5, 3.8, 1.4)).tracks[0];
@@ -187,8 +189,7 @@ TEST(FeatureTracker, OutlierIsGatedAndRepeatedOutliersReinitialise) {
   EXPECT_DOUBLE_EQ(restarted.radius.value, 3.8);
   EXPECT_EQ(restarted.radius.fused, 1);
   EXPECT_EQ(restarted.radius.rejected, 5);
-  EXPECT_NEAR(restarted.radius.sigma,
-              std::hypot((0.02 + 0.05 * 1.0) * 3.8, 0.01 * 3.8), 1e-12);
+  EXPECT_NEAR(restarted.radius.sigma, std::hypot((0.02 + 0.05 * 1.0) * 3.8, 0.01 * 3.8), 1e-12);
 }
 
 TEST(FeatureTracker, SigmaGrowsAsLessOfTheFeatureIsVisibleBeyondItsFarPoint) {

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "etde/dds/scheduling.h"
@@ -174,9 +175,14 @@ OfflineReference MakeOfflineReference(const std::string& dir, const std::string&
     return ref;
   }
   int rc = 0;
-  ref.reports =
+  ref.lines =
       RunAndCapture(BinDir() + "/etde-offline " + ref.recording, dir + "/offline.log", &rc);
   if (rc != 0) ref.error = "etde-offline failed, see " + dir + "/offline.log";
+  for (const std::string& line : ref.lines) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(line, nullptr, false);
+    if (j.is_object()) j.erase("tracks");
+    ref.reports.push_back(j.dump());
+  }
   return ref;
 }
 

@@ -60,9 +60,11 @@ std::vector<std::string> RunAndCapture(const std::string& command, const std::st
 // A recording rendered by etde-sim and what etde-offline reports for it: the reference a DDS
 // run of the same frames is compared against.
 struct OfflineReference {
-  std::string recording;             // dir/recording
-  std::vector<std::string> reports;  // etde-offline's JSON lines, one per frame
-  std::string error;                 // empty on success, else what failed and where its log is
+  std::string recording;  // dir/recording
+  // etde-offline's JSON lines, one per frame, without "tracks": what etde/report carries.
+  std::vector<std::string> reports;
+  std::vector<std::string> lines;  // etde-offline's lines as printed (with "tracks")
+  std::string error;               // empty on success, else what failed and where its log is
 };
 // Runs `etde-sim prototype.yaml dir/recording <sim_args>`, then etde-offline on the result.
 OfflineReference MakeOfflineReference(const std::string& dir, const std::string& sim_args);
@@ -70,9 +72,10 @@ OfflineReference MakeOfflineReference(const std::string& dir, const std::string&
 inline constexpr const char* kElbowApproach =
     "--from 4.4 --to 6.2 --seed 7 -q --set camera.width=160 --set camera.height=120";
 // The same approach, then through the elbow (1.5D 90°: E_E at 7.2 m) into the following
-// straight, past the point where the elbow's track closes.
+// straight, past the point where the elbow's track closes (at 160 × 120 EDE measures θ_E but
+// not Δx_E, so the track closes tracker.lost_after_m = 2.5 m after its last detection).
 inline constexpr const char* kThroughElbow =
-    "--from 4.4 --to 7.8 --seed 7 -q --set camera.width=160 --set camera.height=120";
+    "--from 4.4 --to 8.4 --seed 7 -q --set camera.width=160 --set camera.height=120";
 
 std::string BinDir();                          // where the component executables are
 std::string SourceDir();                       // the source tree

@@ -19,13 +19,13 @@ namespace {
 TEST(DdsPipeline, FusedReportsEqualOfflineRunner) {
   TestDomain domain("DdsPipeline.FusedReportsEqualOfflineRunner");
   const std::string dir = TempDir("dds_equality");
-  // 1.6 m approaching the prototype's elbow (S_E = 6.0 m), through it and 0.6 m beyond: straight
+  // 1.6 m approaching the prototype's elbow (S_E = 6.0 m), through it and 1.2 m beyond: straight
   // frames, the elbow's detection, estimation and track (opened, confirmed, closed), the frames
   // inside the bend and the tee path's side reports. Small frames keep it fast.
   const OfflineReference ref = MakeOfflineReference(dir, kThroughElbow);
   ASSERT_EQ(ref.error, "");
   const std::string& recording = ref.recording;
-  const std::vector<std::string>& expected = ref.reports;
+  const std::vector<std::string>& expected = ref.lines;  // with "tracks"
   ASSERT_GT(expected.size(), 30u);
 
   Observer observer(domain.domain);

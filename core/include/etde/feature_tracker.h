@@ -10,8 +10,9 @@
 //      tracker.odometry_sigma_per_m² × |distance travelled| to s (a random walk).
 //   2. Association. The frame's detection (the report's class: an elbow frame's elbow estimate,
 //      a tee frame's tee estimate) goes to the open track of its kind that it fits best: the
-//      Mahalanobis distance of its Δx to the track's prediction (of θ when either lacks Δx)
-//      below the χ² gate (1 degree of freedom) of tracker.gate_sigma. A detection while
+//      Mahalanobis distance of its Δx to the track's prediction below the χ² gate (1 degree of
+//      freedom) of tracker.gate_sigma; when either lacks Δx, the nearest in θ, ungated. A
+//      detection while
 //      a track of its kind predicts the camera at or inside that feature (Δx < tracker.
 //      min_update_distance_m, and before its end) belongs to that track and is not fused: from
 //      there the per-frame estimates look at a bend from inside and are not supported (issue 11).
@@ -21,9 +22,10 @@
 //      value, then the value is the inverse-variance weighted mean: P ← (1/P + 1/σ²)⁻¹,
 //      x ← x + P/σ² (z − x) (a Kalman filter of a constant; θ wrapped). A parameter gated out
 //      tracker.max_rejections times in a row, and more often than it was fused, is re-initialised
-//      from the newest measurement (the track had started from an outlier). The reported σ is √(P + σ_floor²): σ_floor is the
-//      error that fusing does not average out (a bias of the per-frame estimator at that
-//      feature, shared by every frame), measured on the training suite.
+//      from the newest measurement (the track had started from an outlier). The reported σ is
+//      √(P + σ_floor²): σ_floor is the error that fusing does not average out (a bias of the
+//      per-frame estimator at that feature, shared by every frame), measured on the training
+//      suite.
 //   4. Life cycle. Tentative until tracker.confirm_detections detections; a tentative track not
 //      detected for tracker.tentative_timeout_m of odometer is dropped (never reported). A track
 //      is closed when passed: Δx < −(l + tracker.close_margin_m), l the tracked length, else
@@ -85,10 +87,10 @@ struct FeatureTrack {
   double first_seen_odometer_m = 0.0;  // odometer of the frame that opened the track
   double last_seen_odometer_m = 0.0;   // odometer of its last associated detection
   int detections = 0;                  // frames associated with it
-  TrackedValue theta;     // θ_E or θ_T, radians, wrapped into (−π, π]
-  TrackedValue radius;    // R_E or r_B, metres
-  TrackedValue distance;  // Δx_E to S_E or Δx_T to O_T at this frame, metres
-  TrackedValue length;    // l_E or l_T, metres
+  TrackedValue theta;                  // θ_E or θ_T, radians, wrapped into (−π, π]
+  TrackedValue radius;                 // R_E or r_B, metres
+  TrackedValue distance;               // Δx_E to S_E or Δx_T to O_T at this frame, metres
+  TrackedValue length;                 // l_E or l_T, metres
 };
 
 inline constexpr int kMaxTracks = 8;

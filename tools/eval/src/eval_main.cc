@@ -131,7 +131,8 @@ int Run(int argc, char** argv) {
     std::cerr << kProgram << ": wrote " << files.size() << " plots into " << plot_dir << "\n";
   }
   if (!frames_csv.empty()) etde::eval::WriteFramesCsv(runs, metrics, frames_csv);
-  const etde::eval::TrackedResult tracked = etde::eval::EvaluateTracked(runs, metrics, tracked_at_m);
+  const etde::eval::TrackedResult tracked =
+      etde::eval::EvaluateTracked(runs, metrics, tracked_at_m);
   if (json) {
     auto j = etde::eval::ToJson(result);
     j["tracked"] = etde::eval::TrackedToJson(tracked);

@@ -3,8 +3,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <numeric>
 #include <thread>

@@ -2,14 +2,14 @@
 
 #include <fmt/format.h>
 
-#include "etde/io/errors.h"
-#include "etde/params.h"
-
 #include <cmath>
 #include <fstream>
 #include <numbers>
 #include <set>
 #include <utility>
+
+#include "etde/io/errors.h"
+#include "etde/params.h"
 
 namespace etde::eval {
 namespace {
@@ -19,14 +19,22 @@ namespace {
 void AddErrors(const TruthFeature& truth, std::optional<double> theta, std::optional<double> radius,
                std::optional<double> distance, std::optional<double> length, ErrorSamples& s) {
   ++s.frames;
-  if (theta) s.theta_deg.push_back(AngleErrorDeg(*theta, truth.theta));
-  else ++s.theta_unknown;
-  if (radius) s.radius_pct.push_back(100.0 * (*radius - truth.radius_m) / truth.radius_m);
-  else ++s.radius_unknown;
-  if (distance) s.distance_m.push_back(*distance - truth.distance_m);
-  else ++s.distance_unknown;
-  if (length) s.length_pct.push_back(100.0 * (*length - truth.length_m) / truth.length_m);
-  else ++s.length_unknown;
+  if (theta)
+    s.theta_deg.push_back(AngleErrorDeg(*theta, truth.theta));
+  else
+    ++s.theta_unknown;
+  if (radius)
+    s.radius_pct.push_back(100.0 * (*radius - truth.radius_m) / truth.radius_m);
+  else
+    ++s.radius_unknown;
+  if (distance)
+    s.distance_m.push_back(*distance - truth.distance_m);
+  else
+    ++s.distance_unknown;
+  if (length)
+    s.length_pct.push_back(100.0 * (*length - truth.length_m) / truth.length_m);
+  else
+    ++s.length_unknown;
 }
 
 void Calibrate(const TruthFeature& truth, const TrackedRecord& t, Calibration& c) {
@@ -98,10 +106,10 @@ std::vector<TrackedCheck> CheckTrackedTargets(const TrackedResult& r) {
       checks.push_back({what, "no samples", "<= 1/2 per-frame median", false});
       return;
     }
-    checks.push_back({what,
-                      fmt::format("{:.2f} % vs per-frame {:.2f} %", tracked.median_abs,
-                                  per_frame.median_abs),
-                      "<= 1/2 per-frame median", tracked.median_abs <= 0.5 * per_frame.median_abs});
+    checks.push_back(
+        {what,
+         fmt::format("{:.2f} % vs per-frame {:.2f} %", tracked.median_abs, per_frame.median_abs),
+         "<= 1/2 per-frame median", tracked.median_abs <= 0.5 * per_frame.median_abs});
   };
   half("tracked R_E median error", r.elbow.per_frame_radius, r.elbow.tracked_radius);
   half("tracked r_B median error", r.tee.per_frame_radius, r.tee.tracked_radius);
@@ -123,9 +131,9 @@ std::vector<TrackedCheck> CheckTrackedTargets(const TrackedResult& r) {
   checks.push_back({"tracked parameters within 2 sigma",
                     fmt::format("{}/{} ({:.1f} %)", c.within, c.checked, 100 * c.Fraction()),
                     "90-98 %", c.checked > 0 && c.Fraction() >= 0.90 && c.Fraction() <= 0.98});
-  checks.push_back({"false tracks", fmt::format("{} of {} confirmed", r.false_tracks,
-                                                r.confirmed_tracks),
-                    "0", r.false_tracks == 0});
+  checks.push_back({"false tracks",
+                    fmt::format("{} of {} confirmed", r.false_tracks, r.confirmed_tracks), "0",
+                    r.false_tracks == 0});
   return checks;
 }
 
@@ -158,8 +166,8 @@ std::string FormatTracked(const TrackedResult& r) {
     out += Row(elbow ? "dx_E" : "dx_T", k->per_frame_distance, k->tracked_distance, "m");
     out += Row(elbow ? "l_E" : "l_T", k->per_frame_length, k->tracked_length, "%");
     out += fmt::format("  within 2 sigma: {}/{} at {:.1f} m, {}/{} over all approach frames\n",
-                       k->at_distance.within, k->at_distance.checked, r.at_m,
-                       k->all_frames.within, k->all_frames.checked);
+                       k->at_distance.within, k->at_distance.checked, r.at_m, k->all_frames.within,
+                       k->all_frames.checked);
   }
   out += fmt::format("  confirmed tracks {}, false tracks {} ({} on runs without a feature)\n",
                      r.confirmed_tracks, r.false_tracks, r.false_tracks_straight_runs);
@@ -169,8 +177,11 @@ std::string FormatTracked(const TrackedResult& r) {
 nlohmann::ordered_json TrackedToJson(const TrackedResult& r) {
   using Json = nlohmann::ordered_json;
   auto summary = [](const ErrorSummary& s) {
-    return Json{{"count", s.count}, {"median_abs", s.median_abs}, {"p95_abs", s.p95_abs},
-                {"bias", s.bias}, {"max_abs", s.max_abs}};
+    return Json{{"count", s.count},
+                {"median_abs", s.median_abs},
+                {"p95_abs", s.p95_abs},
+                {"bias", s.bias},
+                {"max_abs", s.max_abs}};
   };
   auto kind = [&](const TrackedKind& k) {
     Json j;
@@ -219,8 +230,9 @@ void WriteFramesCsv(const std::vector<RunRecord>& runs, const MetricOptions& opt
       const bool classified = f.pipe_type == PipeTypeOf(t.kind);
       const EstimateRecord e = classified ? f.estimate : EstimateRecord{};
       out << run.case_name << ',' << run.seed << ',' << f.frame << ',' << ToString(t.kind) << ','
-          << t.id << ',' << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}", t.distance_m,
-                                        t.theta * deg, t.radius_m, t.length_m)
+          << t.id << ','
+          << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}", t.distance_m, t.theta * deg, t.radius_m,
+                         t.length_m)
           << ',' << classified << ',' << opt(e.theta, deg) << ',' << opt(e.radius) << ','
           << opt(e.distance) << ',' << opt(e.length) << ','
           << fmt::format("{:.9g},{:.9g}", f.pose_rms_m, f.pose_radius_m);

@@ -5,7 +5,7 @@
 #
 # Two networks, two DDS domains: the on-board Ethernet between the PIG's boards, and the tether
 # to the surface station. No on-board writer ever has a reader behind the tether: etde-tether on
-# the camera board relays reports and health from the on-board domain onto the tether domain
+# the camera board relays reports, tracks and health from the on-board domain onto the tether domain
 # with writers that never block it (deploy/README.md, "The tether cannot stall the PIG").
 cyclone:
   max_message_size: 65500B        # one UDP datagram; IP fragments it on a 1500 B link

@@ -1,9 +1,9 @@
 // etde-tether: the only etde process with a participant on the tether to the surface station.
-// It reads etde/report, etde/health and etde/preview in the on-board domain and writes them,
-// unchanged, in the tether domain (its own participant, bound to the tether interface by its own
-// Cyclone profile). So no on-board writer ever has a remote reader behind the tether, and a slow,
-// lossy or cut tether cannot reach etde-pose or the camera (deploy/README.md, "The tether
-// cannot stall the PIG"):
+// It reads etde/report, etde/feature (the tracked features), etde/health and etde/preview in
+// the on-board domain and writes them, unchanged, in the tether domain (its own participant,
+// bound to the tether interface by its own Cyclone profile). So no on-board writer ever has a
+// remote reader behind the tether, and a slow, lossy or cut tether cannot reach etde-pose or the
+// camera (deploy/README.md, "The tether cannot stall the PIG"):
 //   - its on-board readers are reliable keep-last: Cyclone's receive thread acknowledges every
 //     sample on arrival, whatever this process does next, so the on-board writers' histories
 //     drain at on-board speed;
@@ -121,14 +121,17 @@ int RunTether(const CommonOptions& common, const TetherOptions& o) {
     HealthReporter health(onboard, "tether");
     Relay<etde_msg_FrameReport> reports(onboard, tether, Topic::kReport,
                                         &etde_msg_FrameReport_desc);
+    Relay<etde_msg_FeatureTracks> features(onboard, tether, Topic::kFeature,
+                                           &etde_msg_FeatureTracks_desc);
     Relay<etde_msg_Health> healths(onboard, tether, Topic::kHealth, &etde_msg_Health_desc);
     Relay<etde_msg_PreviewCloud> previews(onboard, tether, Topic::kPreview,
                                           &etde_msg_PreviewCloud_desc);
     health.Watch(reports.in, true, "reports");
-    ReaderWaitSet waitset(onboard.handle(), {reports.in, healths.in, previews.in});
+    ReaderWaitSet waitset(onboard.handle(), {reports.in, features.in, healths.in, previews.in});
     while (!StopRequested()) {
       waitset.Wait(DDS_MSECS(50));
       reports.Pump(health);
+      features.Pump(health);
       healths.Pump(health);
       previews.Pump(health);
       health.Poll();
@@ -137,10 +140,13 @@ int RunTether(const CommonOptions& common, const TetherOptions& o) {
     healths.Pump(health);  // our own STOPPING, so the surface sees it
     std::fprintf(
         stderr,
-        "etde-tether: reports relayed=%llu dropped=%llu max_write_ms=%.3f; health "
-        "relayed=%llu dropped=%llu; preview relayed=%llu dropped=%llu; report writer: %s\n",
+        "etde-tether: reports relayed=%llu dropped=%llu max_write_ms=%.3f; features relayed=%llu "
+        "dropped=%llu; health relayed=%llu dropped=%llu; preview relayed=%llu dropped=%llu; "
+        "report writer: %s\n",
         static_cast<unsigned long long>(reports.relayed),
         static_cast<unsigned long long>(reports.dropped), reports.max_write_s * 1e3,
+        static_cast<unsigned long long>(features.relayed),
+        static_cast<unsigned long long>(features.dropped),
         static_cast<unsigned long long>(healths.relayed),
         static_cast<unsigned long long>(healths.dropped),
         static_cast<unsigned long long>(previews.relayed),
@@ -155,10 +161,10 @@ int RunTether(const CommonOptions& common, const TetherOptions& o) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "etde-tether: relays etde/report, etde/health and etde/preview from the on-board domain\n"
-      "(CYCLONEDDS_URI, --domain) to the surface station's tether domain (--tether-config,\n"
-      "--tether-domain), so no on-board writer has a reader behind the tether and the tether\n"
-      "cannot stall the PIG."};
+      "etde-tether: relays etde/report, etde/feature, etde/health and etde/preview from the\n"
+      "on-board domain (CYCLONEDDS_URI, --domain) to the surface station's tether domain\n"
+      "(--tether-config, --tether-domain), so no on-board writer has a reader behind the tether\n"
+      "and the tether cannot stall the PIG."};
   CommonOptions common;
   AddCommonOptions(app, common);
   TetherOptions o;

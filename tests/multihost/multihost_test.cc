@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -174,9 +175,32 @@ TEST(Multihost, AcrossBoardsEqualsOffline) {
       json r = got[i];
       EXPECT_FALSE(r["degraded"].get<bool>()) << "frame " << r["frame"];
       for (const char* k : {"degraded", "pose_held", "latency_ms", "received_ns"}) r.erase(k);
-      EXPECT_EQ(offline::CompareReportJson(json::parse(ref.reports[i]), r, 1e-6), "")
-          << "frame " << i;
+      json expected = json::parse(ref.reports[i]);
+      expected.erase("tracks");  // on etde/feature: checked below against the track events
+      EXPECT_EQ(offline::CompareReportJson(expected, r, 1e-6), "") << "frame " << i;
     }
+    // The tracked features crossed the tether too (etde/feature, relayed): every track event
+    // the surface logged equals that track in etde-offline's "tracks" of the same frame.
+    std::map<std::uint64_t, json> offline_by_frame;
+    for (const auto& line : ref.reports) {
+      const json j = json::parse(line);
+      offline_by_frame[j["frame"].get<std::uint64_t>()] = j;
+    }
+    int track_events = 0;
+    for (const auto& line : ReadLines(dir + "/surface_events.jsonl")) {
+      const json e = json::parse(line);
+      if (e.value("event", "") != "track") continue;
+      ++track_events;
+      const auto f = offline_by_frame.find(e["frame"].get<std::uint64_t>());
+      ASSERT_NE(f, offline_by_frame.end()) << e.dump();
+      const json* same = nullptr;
+      for (const auto& t : f->second["tracks"]) {
+        if (t["id"] == e["track"]["id"]) same = &t;
+      }
+      ASSERT_NE(same, nullptr) << "no such track offline: " << e.dump();
+      EXPECT_EQ(offline::CompareReportJson(*same, e["track"], 1e-6), "") << e.dump();
+    }
+    EXPECT_GT(track_events, 0) << "no track reached the surface";
     // Bytes: the work items went pig-main -> pig-aux; the frames stayed on pig-main; the
     // tether carried reports, health and the <= 1 Hz preview only, less than one frame in the
     // whole run.
@@ -505,8 +529,9 @@ TEST(Multihost, SecuredAcrossBoardsNoPlaintextOnTheTether) {
       json r = got[i];
       EXPECT_FALSE(r["degraded"].get<bool>()) << "frame " << r["frame"];
       for (const char* k : {"degraded", "pose_held", "latency_ms", "received_ns"}) r.erase(k);
-      EXPECT_EQ(offline::CompareReportJson(json::parse(ref.reports[i]), r, 1e-6), "")
-          << "frame " << i;
+      json expected = json::parse(ref.reports[i]);
+      expected.erase("tracks");  // on etde/feature (Across boards checks them)
+      EXPECT_EQ(offline::CompareReportJson(expected, r, 1e-6), "") << "frame " << i;
     }
     std::size_t on_tether = 0, on_board = 0;
     for (const std::int64_t s : stamps) {

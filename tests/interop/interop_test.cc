@@ -151,7 +151,8 @@ TEST(FastDds, SubscriberGetsReportsAndHealthEqualToOffline) {
   int equal = 0;
   for (std::size_t i = 0; i < got.size(); ++i) {
     const Json line = Json::parse(got[i]);
-    const Json expected = Json::parse(ref.reports[i]);
+    Json expected = Json::parse(ref.reports[i]);
+    expected.erase("tracks");  // on etde/feature, which the Fast DDS client does not subscribe
     EXPECT_FALSE(line["degraded"].get<bool>()) << "report " << i;
     EXPECT_EQ(line["publish_ns"].get<std::int64_t>(), observer.reports[i].publish_ns)
         << "report " << i << " is not the sample Cyclone's reader got";
@@ -253,7 +254,8 @@ TEST(FastDds, PublisherFramesGiveTheCamerasReports) {
     EXPECT_FALSE(fast[i].report.degraded) << "frame " << i;
     const Json a = Json::parse(offline::ReportToJsonLine(camera[i].report));
     const Json b = Json::parse(offline::ReportToJsonLine(fast[i].report));
-    const Json expected = Json::parse(ref.reports[i]);
+    Json expected = Json::parse(ref.reports[i]);
+    expected.erase("tracks");  // on etde/feature, which this comparison of reports leaves out
     const std::string diff = offline::CompareReportJson(a, b, 1e-6);
     EXPECT_EQ(diff, "") << "frame " << i << ": Fast DDS frames vs etde-camera's";
     EXPECT_EQ(offline::CompareReportJson(expected, b, 1e-6), "") << "frame " << i;

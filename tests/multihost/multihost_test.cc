@@ -120,6 +120,20 @@ std::vector<json> Reports(const std::string& dir, const std::string& name) {
   return out;
 }
 
+// The surface monitor's reports are etde-offline's on the same frames (1e-6), none degraded.
+void ExpectSurfaceReportsEqualOffline(const std::string& dir, const OfflineReference& ref) {
+  const std::vector<json> got = Reports(dir, "surface");
+  ASSERT_GE(got.size(), ref.reports.size());
+  for (std::size_t i = 0; i < ref.reports.size(); ++i) {
+    json r = got[i];
+    EXPECT_FALSE(r["degraded"].get<bool>()) << "frame " << r["frame"];
+    for (const char* k : {"degraded", "pose_held", "latency_ms", "received_ns"}) r.erase(k);
+    json expected = json::parse(ref.reports[i]);
+    expected.erase("tracks");  // etde-offline's tracks travel on etde/feature, not in reports
+    EXPECT_EQ(offline::CompareReportJson(expected, r, 1e-6), "") << "frame " << i;
+  }
+}
+
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -168,15 +182,7 @@ TEST(Multihost, AcrossBoardsEqualsOffline) {
     pids = boards.pids;
     EXPECT_EQ(lab.DownAndCheck(pids), "");
 
-    const std::vector<json> got = Reports(dir, "surface");
-    ASSERT_GE(got.size(), ref.reports.size());
-    for (std::size_t i = 0; i < ref.reports.size(); ++i) {
-      json r = got[i];
-      EXPECT_FALSE(r["degraded"].get<bool>()) << "frame " << r["frame"];
-      for (const char* k : {"degraded", "pose_held", "latency_ms", "received_ns"}) r.erase(k);
-      EXPECT_EQ(offline::CompareReportJson(json::parse(ref.reports[i]), r, 1e-6), "")
-          << "frame " << i;
-    }
+    ExpectSurfaceReportsEqualOffline(dir, ref);
     // Bytes: the work items went pig-main -> pig-aux; the frames stayed on pig-main; the
     // tether carried reports, health and the <= 1 Hz preview only, less than one frame in the
     // whole run.
@@ -499,15 +505,7 @@ TEST(Multihost, SecuredAcrossBoardsNoPlaintextOnTheTether) {
     pids = boards.pids;
     EXPECT_EQ(lab.DownAndCheck(pids), "");
 
-    const std::vector<json> got = Reports(dir, "surface");
-    ASSERT_GE(got.size(), ref.reports.size());
-    for (std::size_t i = 0; i < ref.reports.size(); ++i) {
-      json r = got[i];
-      EXPECT_FALSE(r["degraded"].get<bool>()) << "frame " << r["frame"];
-      for (const char* k : {"degraded", "pose_held", "latency_ms", "received_ns"}) r.erase(k);
-      EXPECT_EQ(offline::CompareReportJson(json::parse(ref.reports[i]), r, 1e-6), "")
-          << "frame " << i;
-    }
+    ExpectSurfaceReportsEqualOffline(dir, ref);
     std::size_t on_tether = 0, on_board = 0;
     for (const std::int64_t s : stamps) {
       on_tether += tether.Contains(&s, sizeof s);

@@ -141,10 +141,16 @@ TEST(Security, SecuredRunGivesTheOfflineReportsAndNoPlaintextReport) {
   EXPECT_EQ(procs.Wait(monitor, 10.0), 0) << "the secured monitor did not get every report";
   capture.Stop();
 
+  // etde-offline's "tracks" travel on etde/feature, not in the reports compared here.
+  std::vector<nlohmann::json> expected;
+  for (const std::string& line : ref.reports) {
+    expected.push_back(nlohmann::json::parse(line));
+    expected.back().erase("tracks");
+  }
   for (std::size_t i = 0; i < ref.reports.size(); ++i) {
     const FrameReport& r = observer.reports[i].report;
     EXPECT_FALSE(r.degraded) << "frame " << r.frame_index;
-    EXPECT_EQ(offline::CompareReportJson(nlohmann::json::parse(ref.reports[i]),
+    EXPECT_EQ(offline::CompareReportJson(expected[i],
                                          nlohmann::json::parse(offline::ReportToJsonLine(r)), 1e-6),
               "")
         << "frame " << i;
@@ -154,8 +160,7 @@ TEST(Security, SecuredRunGivesTheOfflineReportsAndNoPlaintextReport) {
   for (std::size_t i = 0; i < ref.reports.size(); ++i) {
     nlohmann::json m = nlohmann::json::parse(monitor_reports[i]);
     for (const char* k : {"degraded", "pose_held", "latency_ms", "received_ns"}) m.erase(k);
-    EXPECT_EQ(offline::CompareReportJson(nlohmann::json::parse(ref.reports[i]), m, 1e-6), "")
-        << "monitor, frame " << i;
+    EXPECT_EQ(offline::CompareReportJson(expected[i], m, 1e-6), "") << "monitor, frame " << i;
   }
   // The monitor's identity may not publish, not even its own health: it said so and went on.
   bool said = false;

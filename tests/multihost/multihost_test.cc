@@ -121,6 +121,20 @@ std::vector<json> Reports(const std::string& dir, const std::string& name) {
   return out;
 }
 
+// The surface monitor's reports are etde-offline's on the same frames (1e-6), none degraded.
+void ExpectSurfaceReportsEqualOffline(const std::string& dir, const OfflineReference& ref) {
+  const std::vector<json> got = Reports(dir, "surface");
+  ASSERT_GE(got.size(), ref.reports.size());
+  for (std::size_t i = 0; i < ref.reports.size(); ++i) {
+    json r = got[i];
+    EXPECT_FALSE(r["degraded"].get<bool>()) << "frame " << r["frame"];
+    for (const char* k : {"degraded", "pose_held", "latency_ms", "received_ns"}) r.erase(k);
+    json expected = json::parse(ref.reports[i]);
+    expected.erase("tracks");  // etde-offline's tracks travel on etde/feature, not in reports
+    EXPECT_EQ(offline::CompareReportJson(expected, r, 1e-6), "") << "frame " << i;
+  }
+}
+
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -169,20 +183,11 @@ TEST(Multihost, AcrossBoardsEqualsOffline) {
     pids = boards.pids;
     EXPECT_EQ(lab.DownAndCheck(pids), "");
 
-    const std::vector<json> got = Reports(dir, "surface");
-    ASSERT_GE(got.size(), ref.reports.size());
-    for (std::size_t i = 0; i < ref.reports.size(); ++i) {
-      json r = got[i];
-      EXPECT_FALSE(r["degraded"].get<bool>()) << "frame " << r["frame"];
-      for (const char* k : {"degraded", "pose_held", "latency_ms", "received_ns"}) r.erase(k);
-      json expected = json::parse(ref.reports[i]);
-      expected.erase("tracks");  // on etde/feature: checked below against the track events
-      EXPECT_EQ(offline::CompareReportJson(expected, r, 1e-6), "") << "frame " << i;
-    }
+    ExpectSurfaceReportsEqualOffline(dir, ref);
     // The tracked features crossed the tether too (etde/feature, relayed): every track event
     // the surface logged equals that track in etde-offline's "tracks" of the same frame.
     std::map<std::uint64_t, json> offline_by_frame;
-    for (const auto& line : ref.reports) {
+    for (const auto& line : ref.lines) {
       const json j = json::parse(line);
       offline_by_frame[j["frame"].get<std::uint64_t>()] = j;
     }
@@ -523,16 +528,7 @@ TEST(Multihost, SecuredAcrossBoardsNoPlaintextOnTheTether) {
     pids = boards.pids;
     EXPECT_EQ(lab.DownAndCheck(pids), "");
 
-    const std::vector<json> got = Reports(dir, "surface");
-    ASSERT_GE(got.size(), ref.reports.size());
-    for (std::size_t i = 0; i < ref.reports.size(); ++i) {
-      json r = got[i];
-      EXPECT_FALSE(r["degraded"].get<bool>()) << "frame " << r["frame"];
-      for (const char* k : {"degraded", "pose_held", "latency_ms", "received_ns"}) r.erase(k);
-      json expected = json::parse(ref.reports[i]);
-      expected.erase("tracks");  // on etde/feature (Across boards checks them)
-      EXPECT_EQ(offline::CompareReportJson(expected, r, 1e-6), "") << "frame " << i;
-    }
+    ExpectSurfaceReportsEqualOffline(dir, ref);
     std::size_t on_tether = 0, on_board = 0;
     for (const std::int64_t s : stamps) {
       on_tether += tether.Contains(&s, sizeof s);

@@ -27,7 +27,7 @@ class ProcessGroup {
   pid_t StartIn(const std::string& netns, const std::vector<std::string>& env,
                 const std::string& exe, const std::vector<std::string>& args,
                 const std::string& log);
-  // Starts `argv`: argv[0] is a path (not looked up in PATH), another build's executable or an
+  // Starts `argv`: argv[0] is a path (not searched for), another build's executable or an
   // emulator running one.
   pid_t StartCommand(const std::vector<std::string>& argv, const std::string& log);
   void Kill(pid_t pid, int sig);

@@ -74,6 +74,15 @@ pose_range:
   # an elbow detected with its distance unknown is taken to start at etde_near_m [true or false]
   assume_start_on_detection: true
 
+# Through the elbow: pose carried by odometry, l_E from inside (BendNavigator)
+bend:
+  # carry the pose through an elbow by odometry and measure l_E from inside the bend [true or false]
+  enabled: true
+  # odometer wheel contact direction in the camera Y-Z plane (90: bottom) [-180..180 deg]
+  wheel_angle_deg: 90
+  # correct the odometer in a bend for the wheel's path R_E - r cos(wheel - theta_E) [true or false]
+  wheel_path: true
+
 # Elbow / tee detection by concentric annuli (§4.2), Table 4
 detection:
   # δ_r (Table 4) [0.001..1 m]

@@ -7,6 +7,7 @@ add_library(etde_core
   src/pose_estimator.cc
   src/pose_range_policy.cc
   src/feature_aware_pose.cc
+  src/bend_navigator.cc
   src/scs_transform.cc
   src/annulus_detector.cc
   src/circle_fit.cc

@@ -241,12 +241,24 @@ void DrawScreen(const std::optional<etde::FrameReport>& last, double latency_ms,
       std::printf("pose: D %.3f/%.3f m  roll %.1f°  pitch %.2f°  yaw %.2f°  dy %.3f  dz %.3f m%s\n",
                   p.d_max, p.d_min, etde::RadToDeg(p.roll), etde::RadToDeg(p.pitch),
                   etde::RadToDeg(p.yaw), p.dy, p.dz,
-                  r.pose_held ? "  (held before the elbow)" : "");
+                  r.pose_held
+                      ? (r.bend.state == etde::BendState::kInside ? "  (carried through the bend)"
+                                                                  : "  (held before the elbow)")
+                      : "");
     } else {
       std::printf("pose: not trusted (%s)\n", std::string(etde::ToString(r.pose.status)).c_str());
     }
     std::printf("%s\n", r.elbow ? DescribeEstimate("elbow", *r.elbow).c_str() : "elbow: (missing)");
     std::printf("%s\n", r.tee ? DescribeEstimate("tee  ", *r.tee).c_str() : "tee  : (missing)");
+    if (r.bend.state != etde::BendState::kNone) {
+      auto m = [](const std::optional<double>& v) {
+        return v ? Fmt("%.2f m", *v) : std::string("?");
+      };
+      std::printf("bend : %s  to S_E %s  arc %s  remaining %s  l_E %s\n",
+                  std::string(etde::ToString(r.bend.state)).c_str(),
+                  m(r.bend.start_distance_m).c_str(), m(r.bend.arc_m).c_str(),
+                  m(r.bend.remaining_m).c_str(), m(r.bend.length).c_str());
+    }
   } else {
     std::printf("waiting for reports...\n");
   }

@@ -178,8 +178,8 @@ int RunPose(const CommonOptions& options) {
       WorkItemToWire(tee_item.header, tee_item.points, frame_msg.publish_ns, tee_work_msg.header,
                      tee_work_msg.xyzi);
       const std::int64_t t1 = MonotonicNs();
-      assembler.Open(frame.meta, pose, pose_estimator.held(), /*work_sent=*/true,
-                     frame_msg.publish_ns, t1);
+      assembler.Open(frame.meta, pose, pose_estimator.held(), pose_estimator.bend(),
+                     /*work_sent=*/true, frame_msg.publish_ns, t1);
       Check(dds_write(writers.elbow_work, &elbow_work_msg), "sending the elbow work item");
       Check(dds_write(writers.tee_work, &tee_work_msg), "sending the tee work item");
       health.RecordProcessing(static_cast<double>(t1 - t0) * 1e-9);

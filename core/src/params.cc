@@ -57,6 +57,15 @@ void Visit(PoseParams& p, ParamVisitor& v) {
              "gravity nearer than this to the pipe axis leaves roll to the previous frame");
 }
 
+void Visit(BendParams& p, ParamVisitor& v) {
+  v.Flag("enabled", p.enabled,
+         "carry the pose through an elbow by odometry and measure l_E from inside the bend");
+  v.AngleDeg("wheel_angle_deg", p.wheel_angle, -180.0, 180.0,
+             "odometer wheel contact direction in the camera Y-Z plane (90: bottom)");
+  v.Flag("wheel_path", p.wheel_path,
+         "correct the odometer in a bend for the wheel's path R_E - r cos(wheel - theta_E)");
+}
+
 void Visit(PoseRangeParams& p, ParamVisitor& v) {
   v.Flag("enabled", p.enabled,
          "cut the pose range before a predicted elbow start, or hold the last trusted pose");
@@ -180,6 +189,7 @@ void VisitParams(Params& params, ParamVisitor& v) {
   v.Integer("point_skip", params.point_skip, 1, 1024, "N_p: process one point in N_p (§5)");
   VisitSection("pose", params.pose, v);
   VisitSection("pose_range", params.pose_range, v);
+  VisitSection("bend", params.bend, v);
   VisitSection("detection", params.detection, v);
   VisitSection("elbow", params.elbow, v);
   VisitSection("tee", params.tee, v);

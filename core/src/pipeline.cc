@@ -1,5 +1,7 @@
 #include "etde/pipeline.h"
 
+#include "etde/bend_navigator.h"
+
 namespace etde {
 
 EtdePipeline::EtdePipeline(const Params& params)
@@ -21,6 +23,7 @@ const FrameReport& EtdePipeline::Process(const Frame& frame) {
   report_.tee = tee;
   report_.pipe_type = Classify(&elbow, &tee);  // §4.2: the elbow has priority
   report_.degraded = false;
+  ApplyBend(pose_.bend(), report_);  // inside the bend: the navigator's values
   pose_.Observe(report_);
   tracker_.Update(report_);  // as etde-pose does with every fused report
   return report_;

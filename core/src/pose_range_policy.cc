@@ -41,6 +41,8 @@ void PoseRangePolicy::Observe(const FrameReport& report) {
     trusted_odometer_m_ = report.odometer_m;
   }
   if (report.pipe_type != PipeType::kElbow || !report.elbow) return;
+  // Inside the bend the elbow values are the BendNavigator's (Δx_E = −arc): nothing ahead.
+  if (report.bend.state == BendState::kInside) return;
   const bool measured = report.elbow->distance.has_value();
   // Detected with Δx_E unknown (T_E beyond the band, e.g. a 5D bend): assumed to start at the
   // ETDE band's near end, until a measured Δx_E replaces it (PoseRangeParams).

@@ -18,3 +18,5 @@ etde_add_test(test_core_feature_tracker SOURCES feature_tracker_test.cc
   LIBS etde_core etde_test_alloc_counter LABELS core)
 etde_add_test(test_core_pose_range_policy SOURCES pose_range_policy_test.cc
   LIBS etde_core etde_test_alloc_counter LABELS core)
+etde_add_test(test_core_bend_navigator SOURCES bend_navigator_test.cc
+  LIBS etde_core etde_test_feature_clouds etde_test_alloc_counter LABELS core)

@@ -117,6 +117,9 @@ TEST(Convert, ReportRoundTrip) {
   r.tee = t;  // elbow path missing
   r.degraded = true;
   r.pose_held = true;
+  r.bend.state = BendState::kInside;
+  r.bend.arc_m = 0.4;
+  r.bend.radius = 0.76;
   etde_msg_FrameReport msg{};
   ReportToWire(r, msg);
   const FrameReport back = ReportFromWire(msg);
@@ -128,6 +131,11 @@ TEST(Convert, ReportRoundTrip) {
   EXPECT_TRUE(back.pose_held);
   EXPECT_EQ(back.pose.pose.d_max, 0.4842);
   EXPECT_EQ(back.pose.pose.yaw, -0.01);
+  EXPECT_EQ(back.bend.state, BendState::kInside);
+  EXPECT_EQ(back.bend.arc_m, 0.4);
+  EXPECT_EQ(back.bend.radius, 0.76);
+  EXPECT_FALSE(back.bend.length);  // unknown stays unknown
+  EXPECT_FALSE(back.bend.start_distance_m);
 }
 
 TEST(Convert, TracksRoundTripBorrowingTheStorage) {

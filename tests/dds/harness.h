@@ -65,9 +65,11 @@ OfflineReference MakeOfflineReference(const std::string& dir, const std::string&
 inline constexpr const char* kElbowApproach =
     "--from 4.4 --to 6.2 --seed 7 -q --set camera.width=160 --set camera.height=120";
 // The same approach, then through the elbow (1.5D 90°: E_E at 7.2 m) into the following
-// straight, past the point where the elbow's track closes.
+// straight, past the point where the elbow's track closes: the bend navigator's inside and
+// leaving states and the pose re-acquired after it (320 × 240: at 160 × 120 the tangent, and
+// so Δx_E, is not measured and no bend starts).
 inline constexpr const char* kThroughElbow =
-    "--from 4.4 --to 7.8 --seed 7 -q --set camera.width=160 --set camera.height=120";
+    "--from 4.4 --to 7.8 --seed 7 -q --set camera.width=320 --set camera.height=240";
 
 std::string BinDir();                          // where the component executables are
 std::string SourceDir();                       // the source tree

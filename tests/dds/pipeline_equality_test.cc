@@ -20,8 +20,9 @@ TEST(DdsPipeline, FusedReportsEqualOfflineRunner) {
   TestDomain domain("DdsPipeline.FusedReportsEqualOfflineRunner");
   const std::string dir = TempDir("dds_equality");
   // 1.6 m approaching the prototype's elbow (S_E = 6.0 m), through it and 0.6 m beyond: straight
-  // frames, the elbow's detection, estimation and track (opened, confirmed, closed), the frames
-  // inside the bend and the tee path's side reports. Small frames keep it fast.
+  // frames, the elbow's detection, estimation and track (opened, confirmed, closed), the bend
+  // navigator inside the bend and the re-acquired pose after it, and the tee path's side
+  // reports.
   const OfflineReference ref = MakeOfflineReference(dir, kThroughElbow);
   ASSERT_EQ(ref.error, "");
   const std::string& recording = ref.recording;
@@ -65,7 +66,7 @@ TEST(DdsPipeline, FusedReportsEqualOfflineRunner) {
     EXPECT_EQ(h->late, 0u) << "results that came after their frame was declared missing";
   }
   // The run must exercise the feature paths, or equality would say little.
-  int elbows = 0, confirmed = 0, closed = 0;
+  int elbows = 0, confirmed = 0, closed = 0, inside = 0, after = 0;
   for (const auto& line : expected) {
     const auto j = nlohmann::json::parse(line);
     elbows += j["pipe_type"] == "elbow";
@@ -73,10 +74,14 @@ TEST(DdsPipeline, FusedReportsEqualOfflineRunner) {
       confirmed += track["status"] == "confirmed";
       closed += track["status"] == "closed";
     }
+    if (j["bend"].is_object() && j["bend"]["state"] == "inside") ++inside;
+    if (inside > 0 && j["bend"].is_null() && !j["pose"]["d_max"].is_null()) ++after;
   }
   EXPECT_GT(elbows, 3);
   EXPECT_GT(confirmed, 3) << "the elbow's track must be confirmed over several frames";
   EXPECT_GE(closed, 1) << "the elbow's track must close after the bend";
+  EXPECT_GT(inside, 10) << "the run does not go through the bend";
+  EXPECT_GT(after, 3) << "no re-acquired straight-pipe pose after the bend";
 }
 
 }  // namespace

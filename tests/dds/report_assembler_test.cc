@@ -34,7 +34,7 @@ TEST(ReportAssembler, CompleteReportLeavesAtOnceWithItsClass) {
   ReportAssembler a;
   PoseResult pose;
   pose.status = PoseStatus::kOk;
-  a.Open(Meta(0), pose, /*pose_held=*/false, true, 11, 0);
+  a.Open(Meta(0), pose, /*pose_held=*/false, BendReport{}, true, 11, 0);
   EXPECT_FALSE(a.Pop());
   EXPECT_TRUE(a.AddTee(Tee(0, true)));
   EXPECT_FALSE(a.Pop());  // still waiting for EDE
@@ -51,7 +51,7 @@ TEST(ReportAssembler, CompleteReportLeavesAtOnceWithItsClass) {
 TEST(ReportAssembler, MissingResultIsDeclaredAtTheNextFrameAndLateAfterwards) {
   ReportAssembler a;
   const PoseResult pose;
-  a.Open(Meta(1), pose, /*pose_held=*/true, true, 0, 0);
+  a.Open(Meta(1), pose, /*pose_held=*/true, BendReport{}, true, 0, 0);
   EXPECT_TRUE(a.AddTee(Tee(1, true)));
   EXPECT_FALSE(a.Pop());
   a.ExpireBefore(2);  // frame 2's work is about to go out
@@ -68,8 +68,8 @@ TEST(ReportAssembler, MissingResultIsDeclaredAtTheNextFrameAndLateAfterwards) {
 TEST(ReportAssembler, ReportsLeaveInFrameOrder) {
   ReportAssembler a;
   const PoseResult pose;
-  a.Open(Meta(2), pose, /*pose_held=*/false, true, 0, 0);
-  a.Open(Meta(3), pose, /*pose_held=*/false, true, 0, 0);
+  a.Open(Meta(2), pose, /*pose_held=*/false, BendReport{}, true, 0, 0);
+  a.Open(Meta(3), pose, /*pose_held=*/false, BendReport{}, true, 0, 0);
   EXPECT_TRUE(a.AddElbow(Elbow(3, false)));
   EXPECT_TRUE(a.AddTee(Tee(3, false)));
   EXPECT_FALSE(a.Pop());  // 3 is complete but 2 is not resolved yet
@@ -86,7 +86,7 @@ TEST(ReportAssembler, ReportsLeaveInFrameOrder) {
 
 TEST(ReportAssembler, NoNextFrameExpiresByTime) {
   ReportAssembler a;
-  a.Open(Meta(4), PoseResult{}, /*pose_held=*/false, true, 0, 1000);
+  a.Open(Meta(4), PoseResult{}, /*pose_held=*/false, BendReport{}, true, 0, 1000);
   a.ExpireOpenedBefore(1000);  // opened at 1000: not before
   EXPECT_FALSE(a.Pop());
   a.ExpireOpenedBefore(1001);

@@ -82,6 +82,10 @@ TEST(RoleOf, HorizonIsInclusiveAndInsideWins) {
   f.in_straight = true;
   f.next.reset();
   EXPECT_EQ(RoleOf(f, options), FrameRole::kStraight);
+  f.pipe_ends_in_pose_range = true;  // the simulated pipe ends inside the pose range
+  EXPECT_EQ(RoleOf(f, options), FrameRole::kRunEnd);
+  f.next = TruthFeature{FeatureKind::kTee, 2, 1.0, 0, 1, 1};
+  EXPECT_EQ(RoleOf(f, options), FrameRole::kApproach);  // a window is still a window
 }
 
 TEST(AngleError, WrapsAcrossTheBranchCut) {
@@ -342,6 +346,82 @@ TEST(Plots, OneLinePerRunAndWellFormedSvg) {
   // Four panels, each with two truth lines (elbow window, tee window).
   EXPECT_EQ(count(estimates, "<polyline"), 8u);
   EXPECT_GT(count(estimates, "<circle"), 4u * 20u);
+}
+
+}  // namespace
+}  // namespace etde::eval
+
+namespace etde::eval {
+namespace {
+
+// An elbow entered at station 6.0 (l_E 1.197 m, end 7.197): frames every kStep from 5.0 to 8.0
+// with the truth inside it; the reports carry l_E from arc 0.3 m on (+2 %), one inside frame is
+// classified straight, and the pose is fitted and trusted again from station 7.35 on.
+RunRecord ThroughTheBend() {
+  RunRecord run;
+  run.case_name = "bend";
+  run.seed = 3;
+  const double start = 6.0, length = 1.197;
+  for (int k = 0; k <= 60; ++k) {
+    FrameRecord f;
+    f.frame = static_cast<std::uint64_t>(k);
+    f.station_m = 5.0 + k * kStep;
+    f.odometer_m = f.station_m;
+    f.pose_ok = true;
+    const double arc = f.station_m - start;
+    if (arc > -1e-9 && arc < length) {
+      f.in_straight = false;
+      f.inside = TruthFeature{FeatureKind::kElbow, 1, -arc, 0.1, 0.762, length, start};
+      f.pose_held = true;
+      f.bend_state = BendState::kInside;
+      f.pipe_type = k == 25 ? PipeType::kStraight : PipeType::kElbow;
+      if (f.pipe_type == PipeType::kElbow) {
+        f.estimate.theta = 0.1;
+        f.estimate.radius = 0.762;
+        f.estimate.distance = -arc + 0.01;
+        if (arc > 0.3 - 1e-9) f.estimate.length = 1.02 * length;
+      }
+    } else if (arc >= length && f.station_m < 7.35 - 1e-9) {
+      f.pose_ok = false;  // leaving: not re-acquired yet
+      f.bend_state = BendState::kLeaving;
+    }
+    run.frames.push_back(f);
+  }
+  return run;
+}
+
+TEST(ThroughTheBend, InsideFramesAreScoredAgainstTheElbowTheCameraIsIn) {
+  const ErrorSamples s = CollectInsideErrors(ThroughTheBend());
+  EXPECT_EQ(s.frames, 24);        // stations 6.00 .. 7.15
+  EXPECT_EQ(s.theta_unknown, 1);  // the frame classified straight
+  EXPECT_EQ(s.distance_unknown, 1);
+  EXPECT_EQ(s.length_unknown, 6);  // arc < 0.3 (6.00 .. 6.25, the straight frame among them)
+  ASSERT_EQ(s.distance_m.size(), 23u);
+  for (double e : s.distance_m) EXPECT_NEAR(e, 0.01, 1e-9);
+  ASSERT_EQ(s.length_pct.size(), 18u);
+  EXPECT_NEAR(s.length_pct.front(), 2.0, 1e-9);
+}
+
+TEST(ThroughTheBend, LengthAtExitFirstKnownArcAndReacquisition) {
+  const std::vector<BendOutcome> bends = EvaluateBends(ThroughTheBend());
+  ASSERT_EQ(bends.size(), 1u);
+  const BendOutcome& b = bends[0];
+  EXPECT_EQ(b.inside_frames, 24);
+  EXPECT_TRUE(b.length_known_at_exit);
+  EXPECT_NEAR(*b.length_at_exit_pct, 2.0, 1e-9);
+  EXPECT_NEAR(*b.first_length_arc_m, 0.3, 1e-9);
+  EXPECT_TRUE(b.reached_end);
+  EXPECT_NEAR(*b.reacquire_m, 7.35 - 7.197, 1e-9);
+}
+
+TEST(ThroughTheBend, NoTrustedPoseAfterTheEndIsNotReacquired) {
+  RunRecord run = ThroughTheBend();
+  for (FrameRecord& f : run.frames)
+    if (!f.inside && f.station_m > 7.2) f.pose_held = true;  // only held poses after the end
+  const std::vector<BendOutcome> bends = EvaluateBends(run);
+  ASSERT_EQ(bends.size(), 1u);
+  EXPECT_TRUE(bends[0].reached_end);
+  EXPECT_FALSE(bends[0].reacquire_m);
 }
 
 }  // namespace

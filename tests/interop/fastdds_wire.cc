@@ -87,6 +87,20 @@ void ToCyclone(const etde::msg::FrameReport& in, etde_msg_FrameReport& out) {
   out.tee_present = in.tee_present();
   CopyEstimate(in.tee(), out.tee);
   out.degraded = in.degraded();
+  const auto& b = in.bend();
+  out.bend.state = static_cast<etde_msg_BendState>(b.state());
+  out.bend.start_distance_known = b.start_distance_known();
+  out.bend.start_distance = b.start_distance();
+  out.bend.arc_known = b.arc_known();
+  out.bend.arc = b.arc();
+  out.bend.remaining_known = b.remaining_known();
+  out.bend.remaining = b.remaining();
+  out.bend.theta_known = b.theta_known();
+  out.bend.theta = b.theta();
+  out.bend.radius_known = b.radius_known();
+  out.bend.radius = b.radius();
+  out.bend.length_known = b.length_known();
+  out.bend.length = b.length();
 }
 
 void ToCyclone(const etde::msg::Health& in, etde_msg_Health& out) {

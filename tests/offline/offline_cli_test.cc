@@ -110,7 +110,7 @@ TEST_F(OfflineCli, PrintsOneConventionObjectPerFrameEqualToTheInProcessPipeline)
     std::vector<std::string> keys;
     for (const auto& [key, value] : j.items()) keys.push_back(key);
     EXPECT_EQ(keys, (std::vector<std::string>{"frame", "odometer_m", "pipe_type", "pose", "elbow",
-                                              "tee", "tracks"}));
+                                              "tee", "bend", "tracks"}));
     EXPECT_EQ(j["frame"], 3 * i + 5);  // frame order, the recording's indices
     EXPECT_DOUBLE_EQ(j["odometer_m"].get<double>(), reader.meta(i).odometer_m);
     const std::string type = j["pipe_type"];

@@ -29,6 +29,28 @@ nlohmann::ordered_json Line(const FrameReport& report) {
   return nlohmann::ordered_json::parse(ReportToJsonLine(report));
 }
 
+TEST(ReportJson, BendInsideGivesStateArcAndDegrees) {
+  FrameReport r;
+  r.bend.state = BendState::kInside;
+  r.bend.arc_m = 0.35;
+  r.bend.remaining_m = 0.85;
+  r.bend.theta = DegToRad(190.0);  // wrapped into (-180, 180]
+  r.bend.radius = 0.762;
+  r.bend.length = 1.2;
+  const auto j = Line(r);
+  ASSERT_TRUE(j["bend"].is_object());
+  EXPECT_EQ(Keys(j["bend"]),
+            (std::vector<std::string>{"state", "start_distance_m", "arc_m", "remaining_m",
+                                      "theta_deg", "radius_m", "length_m"}));
+  EXPECT_EQ(j["bend"]["state"], "inside");
+  EXPECT_TRUE(j["bend"]["start_distance_m"].is_null());
+  EXPECT_DOUBLE_EQ(j["bend"]["arc_m"].get<double>(), 0.35);
+  EXPECT_DOUBLE_EQ(j["bend"]["remaining_m"].get<double>(), 0.85);
+  EXPECT_NEAR(j["bend"]["theta_deg"].get<double>(), -170.0, 1e-9);
+  EXPECT_DOUBLE_EQ(j["bend"]["radius_m"].get<double>(), 0.762);
+  EXPECT_DOUBLE_EQ(j["bend"]["length_m"].get<double>(), 1.2);
+}
+
 FrameReport StraightReport() {
   FrameReport r;
   r.frame_index = 12;
@@ -42,8 +64,9 @@ FrameReport StraightReport() {
 
 TEST(ReportJson, StraightFrameHasExactlyTheConventionKeys) {
   const auto j = Line(StraightReport());
-  EXPECT_EQ(Keys(j),
-            (std::vector<std::string>{"frame", "odometer_m", "pipe_type", "pose", "elbow", "tee"}));
+  EXPECT_EQ(Keys(j), (std::vector<std::string>{"frame", "odometer_m", "pipe_type", "pose", "elbow",
+                                               "tee", "bend"}));
+  EXPECT_TRUE(j["bend"].is_null());  // no elbow known
   EXPECT_TRUE(j["frame"].is_number_integer());
   EXPECT_EQ(j["frame"], 12);
   EXPECT_DOUBLE_EQ(j["odometer_m"].get<double>(), 4.61);

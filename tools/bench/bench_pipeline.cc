@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "etde/bend_navigator.h"
 #include "etde/elbow_estimator.h"
 #include "etde/feature_tracker.h"
 #include "etde/partition.h"
@@ -205,6 +206,50 @@ void BM_StageTracker(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_StageTracker)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(7)
+    ->ReportAggregatesOnly(true);
+
+// The BendNavigator's work on a frame inside a bend (the camera 0.3 m into a 90° 1.5D elbow):
+// the carried pose's transform of the skipped points, the elbow-plane slab and the §4.3.4
+// deviation test from inside. Added to the pipeline's time on the frames inside a bend (there
+// the pose fit does not run).
+void BM_StageBendInside(benchmark::State& state) {
+  const Params params = WithSkip(static_cast<int>(state.range(0)));
+  test::ElbowGeometry g;
+  g.start_x = 0.0;
+  g.bend_angle = DegToRad(90.0) - 0.3 / g.bend_radius;
+  Frame frame;
+  test::RenderScene(test::MakeElbowScene(g), params.camera, test::AxisPose(0.2421), frame, 0.005,
+                    7);
+  BendNavigator nav(params);
+  for (std::uint64_t k = 0; k < 6; ++k) {  // an approach: S_E at odometer 6.0
+    FrameReport r;
+    r.frame_index = k;
+    r.odometer_m = 5.0 + 0.05 * static_cast<double>(k);
+    r.pose.status = PoseStatus::kOk;
+    r.pipe_type = PipeType::kElbow;
+    ElbowEstimate e;
+    e.detected = true;
+    e.theta = 0.0;
+    e.radius = g.bend_radius;
+    e.distance = 6.0 - r.odometer_m;
+    r.elbow = e;
+    nav.Update(FrameMeta{k, 0, false, r.odometer_m, Eigen::Vector3d::UnitZ()});
+    nav.Observe(r);
+  }
+  frame.meta.odometer_m = 6.3;
+  nav.Update(frame.meta);
+  for (auto _ : state) {
+    nav.MeasureInside(frame, test::AxisPose(0.2421));
+    benchmark::DoNotOptimize(&nav.report());
+  }
+  state.counters["length_known"] = nav.report().length ? 1.0 : 0.0;
+}
+BENCHMARK(BM_StageBendInside)
+    ->ArgName("Np")
+    ->Arg(8)
+    ->Arg(1)
     ->Unit(benchmark::kMicrosecond)
     ->Repetitions(7)
     ->ReportAggregatesOnly(true);

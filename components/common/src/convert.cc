@@ -191,6 +191,35 @@ TeeEstimate TeeFromWire(const etde_msg_TeeEstimate& msg) {
   return EstimateFromWire<TeeEstimate>(msg);
 }
 
+void BendToWire(const BendReport& b, etde_msg_BendReport& msg) {
+  auto put = [](const std::optional<double>& v, bool& known, double& value) {
+    known = v.has_value();
+    value = v.value_or(0.0);
+  };
+  msg.state = static_cast<etde_msg_BendState>(b.state);
+  put(b.start_distance_m, msg.start_distance_known, msg.start_distance);
+  put(b.arc_m, msg.arc_known, msg.arc);
+  put(b.remaining_m, msg.remaining_known, msg.remaining);
+  put(b.theta, msg.theta_known, msg.theta);
+  put(b.radius, msg.radius_known, msg.radius);
+  put(b.length, msg.length_known, msg.length);
+}
+
+BendReport BendFromWire(const etde_msg_BendReport& msg) {
+  auto get = [](bool known, double value) {
+    return known ? std::optional<double>(value) : std::nullopt;
+  };
+  BendReport b;
+  b.state = static_cast<BendState>(msg.state);
+  b.start_distance_m = get(msg.start_distance_known, msg.start_distance);
+  b.arc_m = get(msg.arc_known, msg.arc);
+  b.remaining_m = get(msg.remaining_known, msg.remaining);
+  b.theta = get(msg.theta_known, msg.theta);
+  b.radius = get(msg.radius_known, msg.radius);
+  b.length = get(msg.length_known, msg.length);
+  return b;
+}
+
 void ReportToWire(const FrameReport& r, etde_msg_FrameReport& msg) {
   msg.frame_index = r.frame_index;
   msg.stamp_ns = r.stamp_ns;
@@ -205,6 +234,7 @@ void ReportToWire(const FrameReport& r, etde_msg_FrameReport& msg) {
   msg.tee = {};
   if (r.tee) TeeToWire(*r.tee, msg.tee);
   msg.degraded = r.degraded;
+  BendToWire(r.bend, msg.bend);
 }
 
 FrameReport ReportFromWire(const etde_msg_FrameReport& msg) {
@@ -218,6 +248,7 @@ FrameReport ReportFromWire(const etde_msg_FrameReport& msg) {
   if (msg.elbow_present) r.elbow = ElbowFromWire(msg.elbow);
   if (msg.tee_present) r.tee = TeeFromWire(msg.tee);
   r.degraded = msg.degraded;
+  r.bend = BendFromWire(msg.bend);
   return r;
 }
 

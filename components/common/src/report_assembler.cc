@@ -1,9 +1,12 @@
 #include "etde/dds/report_assembler.h"
 
+#include "etde/bend_navigator.h"
+
 namespace etde::dds {
 
 void ReportAssembler::Open(const FrameMeta& meta, const PoseResult& pose, bool pose_held,
-                           bool work_sent, std::int64_t publish_ns, std::int64_t now_mono_ns) {
+                           const BendReport& bend, bool work_sent, std::int64_t publish_ns,
+                           std::int64_t now_mono_ns) {
   // ExpireBefore and Pop run before every Open, so few reports are ever open; a full ring means
   // Pop is not being called: drop the oldest rather than overwrite a newer one.
   if (count_ == kSlots) {
@@ -18,6 +21,7 @@ void ReportAssembler::Open(const FrameMeta& meta, const PoseResult& pose, bool p
   r.odometer_m = meta.odometer_m;
   r.pose = pose;
   r.pose_held = pose_held;
+  r.bend = bend;
   s.ready.publish_ns = publish_ns;
   s.ready.has_stamp = meta.has_stamp;
   s.need_results = work_sent;
@@ -70,6 +74,7 @@ std::optional<ReportAssembler::Ready> ReportAssembler::Pop() {
     r.degraded = s.ready.elbow_missing || s.ready.tee_missing;
   }
   r.pipe_type = Classify(r.elbow ? &*r.elbow : nullptr, r.tee ? &*r.tee : nullptr);
+  ApplyBend(r.bend, r);  // inside the bend: the navigator's values (EtdePipeline does the same)
   Ready out = s.ready;
   head_ = (head_ + 1) % kSlots;
   --count_;

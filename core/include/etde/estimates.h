@@ -6,6 +6,7 @@
 #include <optional>
 #include <string_view>
 
+#include "etde/bend_state.h"
 #include "etde/pipe_pose.h"
 
 namespace etde {
@@ -51,6 +52,9 @@ struct FrameReport {
   std::optional<ElbowEstimate> elbow;  // set when the elbow path's result for this frame exists
   std::optional<TeeEstimate> tee;      // set when the tee path's result for this frame exists
   bool degraded = false;               // a path's result is missing (e.g. EDE not running)
+  // Where the camera is relative to the elbow (BendNavigator); inside the bend `elbow` holds the
+  // navigator's values (ApplyBend) and `pose` the carried one (pose_held).
+  BendReport bend;
 };
 
 // §4.2: an elbow when the elbow path detects one, else a tee when the tee path does.

@@ -95,6 +95,18 @@ struct PoseRangeParams {
   bool assume_start_on_detection = true;
 };
 
+// Through the elbow (BendNavigator, bend_navigator.h): the pose carried along the estimated
+// torus by odometry once the odometer passes S_E, l_E measured from inside (§4.3.4).
+// The odometer's wheel rolls on the wall, not the centreline: in a bend its path has radius
+// R_E − r cos(ω − θ_E), ω the wheel's contact direction in the SCS (the camera-frame direction
+// wheel_angle rotated by the pose's roll), so the arc travelled on the centreline is the
+// odometer's times R_E / (R_E − r cos(ω − θ_E)) (up to ±32 % for a 1.5D bend).
+struct BendParams {
+  bool enabled = true;  // false: no navigator (frames past S_E fit the pose as before)
+  double wheel_angle = DegToRad(90.0);  // odometer wheel contact direction, camera Y–Z plane
+  bool wheel_path = true;               // correct the odometer for the wheel's path in the bend
+};
+
 // §4.2: concentric annuli in the SCS Y-Z plane.
 // Point counts scale with the point skipping N_p, so the annulus threshold is given as the count
 // at full resolution (N_p = 1); the detector uses ceil(min_points_per_annulus / N_p), at least 1.
@@ -103,16 +115,16 @@ struct PoseRangeParams {
 // 2 m); 20 mm keeps a straight pipe with σ_range up to ~2 cm and ovality (modelled by the
 // fitted ellipse) free of outliers.
 struct DetectionParams {
-  double annulus_width_m = 0.02;    // δ_r, Table 4
-  double wall_margin_m = 0.02;      // band around the wall that counts as on-pipe (depth noise)
-  int num_inner_annuli = 5;         // annuli inside the wall, r - margin - k δ_r
-  int num_outer_annuli = 5;         // annuli outside the wall, r + margin + k δ_r
+  double annulus_width_m = 0.02;  // δ_r, Table 4
+  double wall_margin_m = 0.02;    // band around the wall that counts as on-pipe (depth noise)
+  int num_inner_annuli = 5;       // annuli inside the wall, r - margin - k δ_r
+  int num_outer_annuli = 5;       // annuli outside the wall, r + margin + k δ_r
   // At N_p = 1: an annulus is occupied at ≥ this count / N_p. Not in Table 4. On the simulator's
   // straight-pipe suites false detections stop between 8 and 16, so 48 keeps a 3× margin, low
   // enough that a reducing tee (r_B = 0.6 r) is still seen ≥ 1.4 m ahead (docs/results.md).
   int min_points_per_annulus = 48;
-  int min_inner_annuli = 2;         // elbow when at least this many inner annuli are occupied
-  int min_outer_annuli = 2;         // tee when at least this many outer annuli are occupied
+  int min_inner_annuli = 2;  // elbow when at least this many inner annuli are occupied
+  int min_outer_annuli = 2;  // tee when at least this many outer annuli are occupied
 };
 
 // §4.3: elbow estimation.
@@ -191,6 +203,7 @@ struct Params {
   int point_skip = 8;  // N_p, §5: one point in every N_p is processed
   PoseParams pose;
   PoseRangeParams pose_range;
+  BendParams bend;
   DetectionParams detection;
   ElbowParams elbow;
   TeeParams tee;

@@ -23,6 +23,7 @@ FrameRole RoleOf(const FrameRecord& record, const MetricOptions& options) {
       record.next->distance_m <= options.horizon_m) {
     return FrameRole::kApproach;
   }
+  if (record.pipe_ends_in_pose_range) return FrameRole::kRunEnd;
   return FrameRole::kStraight;
 }
 
@@ -141,6 +142,33 @@ void ErrorSamples::Add(const ErrorSamples& other) {
   length_unknown += other.length_unknown;
 }
 
+namespace {
+
+void AddErrors(const EstimateRecord& e, const TruthFeature& truth, ErrorSamples& s) {
+  if (e.theta) {
+    s.theta_deg.push_back(AngleErrorDeg(*e.theta, truth.theta));
+  } else {
+    ++s.theta_unknown;
+  }
+  if (e.radius) {
+    s.radius_pct.push_back(100.0 * (*e.radius - truth.radius_m) / truth.radius_m);
+  } else {
+    ++s.radius_unknown;
+  }
+  if (e.distance) {
+    s.distance_m.push_back(*e.distance - truth.distance_m);
+  } else {
+    ++s.distance_unknown;
+  }
+  if (e.length) {
+    s.length_pct.push_back(100.0 * (*e.length - truth.length_m) / truth.length_m);
+  } else {
+    ++s.length_unknown;
+  }
+}
+
+}  // namespace
+
 RunErrors CollectErrors(const RunRecord& run, const MetricOptions& options) {
   RunErrors errors;
   for (const FrameRecord& f : run.frames) {
@@ -149,29 +177,66 @@ RunErrors CollectErrors(const RunRecord& run, const MetricOptions& options) {
     if (f.pipe_type != PipeTypeOf(truth.kind)) continue;
     ErrorSamples& s = errors.of(truth.kind);
     ++s.frames;
-    const EstimateRecord& e = f.estimate;
-    if (e.theta) {
-      s.theta_deg.push_back(AngleErrorDeg(*e.theta, truth.theta));
+    AddErrors(f.estimate, truth, s);
+  }
+  return errors;
+}
+
+ErrorSamples CollectInsideErrors(const RunRecord& run) {
+  ErrorSamples s;
+  for (const FrameRecord& f : run.frames) {
+    if (!f.inside) continue;
+    ++s.frames;
+    if (f.pipe_type == PipeType::kElbow) {
+      AddErrors(f.estimate, *f.inside, s);
     } else {
       ++s.theta_unknown;
-    }
-    if (e.radius) {
-      s.radius_pct.push_back(100.0 * (*e.radius - truth.radius_m) / truth.radius_m);
-    } else {
       ++s.radius_unknown;
-    }
-    if (e.distance) {
-      s.distance_m.push_back(*e.distance - truth.distance_m);
-    } else {
       ++s.distance_unknown;
-    }
-    if (e.length) {
-      s.length_pct.push_back(100.0 * (*e.length - truth.length_m) / truth.length_m);
-    } else {
       ++s.length_unknown;
     }
   }
-  return errors;
+  return s;
+}
+
+std::vector<BendOutcome> EvaluateBends(const RunRecord& run) {
+  std::vector<BendOutcome> outcomes;
+  const std::vector<FrameRecord>& frames = run.frames;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const FrameRecord& f = frames[k];
+    if (!f.inside || (k > 0 && frames[k - 1].inside && frames[k - 1].inside->id == f.inside->id))
+      continue;  // not the first frame inside an elbow
+    BendOutcome o;
+    o.case_name = run.case_name;
+    o.seed = run.seed;
+    o.truth = *f.inside;
+    std::size_t j = k;
+    for (; j < frames.size() && frames[j].inside && frames[j].inside->id == o.truth.id; ++j) {
+      const FrameRecord& g = frames[j];
+      ++o.inside_frames;
+      const bool known = g.pipe_type == PipeType::kElbow && g.estimate.length;
+      if (known && !o.first_length_arc_m)
+        o.first_length_arc_m = std::max(0.0, -g.inside->distance_m);
+      o.length_known_at_exit = known;
+      o.length_at_exit_pct =
+          known ? std::optional<double>(100.0 * (*g.estimate.length - o.truth.length_m) /
+                                        o.truth.length_m)
+                : std::nullopt;
+    }
+    const double end = o.truth.start_station_m + o.truth.length_m;
+    for (; j < frames.size(); ++j) {
+      const FrameRecord& g = frames[j];
+      if (g.inside) break;  // the next elbow
+      if (g.station_m < end) continue;
+      o.reached_end = true;
+      if (g.pose_ok && !g.pose_held && g.bend_state != BendState::kInside) {
+        o.reacquire_m = g.station_m - end;
+        break;
+      }
+    }
+    outcomes.push_back(o);
+  }
+  return outcomes;
 }
 
 std::optional<double> Quantile(std::span<const double> values, double q) {

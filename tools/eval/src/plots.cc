@@ -245,6 +245,18 @@ std::string PipeTypePlotSvg(const std::string& title, const std::vector<const Ru
   return svg.Finish();
 }
 
+namespace {
+
+// The truth a frame's estimates are scored against: the feature ahead in its window, or the
+// elbow the camera is inside (Δx_E = −arc travelled); nullptr elsewhere.
+const TruthFeature* ScoredTruth(const FrameRecord& f, const MetricOptions& options) {
+  if (RoleOf(f, options) == FrameRole::kApproach) return &*f.next;
+  if (f.inside) return &*f.inside;
+  return nullptr;
+}
+
+}  // namespace
+
 std::string EstimatesPlotSvg(const RunRecord& run, const MetricOptions& options) {
   const int width = 960, panel = 170, top0 = 40, gap = 45;
   const int height = top0 + 4 * (panel + gap) + 30;
@@ -262,7 +274,8 @@ std::string EstimatesPlotSvg(const RunRecord& run, const MetricOptions& options)
   hi += 0.5;
   Svg svg(width, height);
   svg.Text(width / 2.0, 22,
-           fmt::format("{} (seed {}): estimates (dots) and truth of the feature ahead (line)",
+           fmt::format("{} (seed {}): estimates (dots) and truth of the feature ahead or the "
+                       "elbow the camera is in (line)",
                        run.case_name, run.seed),
            "middle", 15, " font-weight=\"bold\"");
   const Scale x{lo, hi, 120, width - 20.0};
@@ -295,8 +308,8 @@ std::string EstimatesPlotSvg(const RunRecord& run, const MetricOptions& options)
         vlo = std::min(vlo, *v);
         vhi = std::max(vhi, *v);
       }
-      if (RoleOf(f, options) == FrameRole::kApproach) {
-        const double t = quantity.truth(*f.next);
+      if (const TruthFeature* truth = ScoredTruth(f, options)) {
+        const double t = quantity.truth(*truth);
         vlo = std::min(vlo, t);
         vhi = std::max(vhi, t);
       }
@@ -313,13 +326,16 @@ std::string EstimatesPlotSvg(const RunRecord& run, const MetricOptions& options)
       svg.Polyline(line, "black", 1.5);
       line.clear();
     };
+    bool current_inside = false;
     for (const FrameRecord& f : run.frames) {
-      const bool in_window = RoleOf(f, options) == FrameRole::kApproach;
-      if (!in_window || f.next->id != current) {
+      const TruthFeature* truth = ScoredTruth(f, options);
+      const bool inside = truth != nullptr && f.inside.has_value();
+      if (truth == nullptr || truth->id != current || inside != current_inside) {
         flush();
-        current = in_window ? f.next->id : -1;
+        current = truth ? truth->id : -1;
+        current_inside = inside;
       }
-      if (in_window) line.emplace_back(x(f.odometer_m), y(quantity.truth(*f.next)));
+      if (truth) line.emplace_back(x(f.odometer_m), y(quantity.truth(*truth)));
     }
     flush();
     for (const FrameRecord& f : run.frames) {

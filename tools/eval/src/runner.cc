@@ -150,8 +150,15 @@ FrameRecord MakeRecord(const sim::FrameTruth& truth, const FrameReport& report) 
   r.in_straight = truth.in_straight;
   for (const sim::FeatureTruth& f : truth.features) {  // nearest first
     if (f.distance_m <= 0.0) continue;
-    r.next = TruthFeature{KindOf(f.kind), f.segment_index, f.distance_m,
-                          f.theta,        f.radius_m,      f.length_m};
+    r.next = TruthFeature{KindOf(f.kind), f.segment_index, f.distance_m,     f.theta,
+                          f.radius_m,     f.length_m,      f.start_station_m};
+    break;
+  }
+  for (const sim::FeatureTruth& f : truth.features) {  // the elbow the camera is in
+    if (truth.in_straight || f.kind != sim::FeatureKind::kElbow || f.distance_m > 0.0) continue;
+    if (f.segment_index != truth.segment_index) continue;
+    r.inside = TruthFeature{FeatureKind::kElbow, f.segment_index, f.distance_m,     f.theta,
+                            f.radius_m,          f.length_m,      f.start_station_m};
     break;
   }
   r.pipe_type = report.pipe_type;
@@ -160,6 +167,8 @@ FrameRecord MakeRecord(const sim::FrameTruth& truth, const FrameReport& report) 
     r.pose_rms_m = report.pose.rms_residual_m;
     r.pose_radius_m = 0.25 * (report.pose.pose.d_max + report.pose.pose.d_min);
   }
+  r.pose_held = report.pose_held;
+  r.bend_state = report.bend.state;
   if (report.pipe_type == PipeType::kElbow) r.estimate = EstimateOf(report.elbow);
   if (report.pipe_type == PipeType::kTee) r.estimate = EstimateOf(report.tee);
   return r;
@@ -245,6 +254,9 @@ RunRecord RunCase(const EvalCase& eval_case, std::uint64_t seed, const Params& b
     FrameRecord record = MakeRecord(truth, report);
     if (record.next) record.tracked = MatchTrack(*record.next, pipeline.tracks());
     tally.Add(truth, pipeline.tracks());
+    record.pipe_ends_in_pose_range =
+        truth.station_m + params.bands.pose_far_m + 0.5 * params.pose.band_thickness_m >
+        simulator.run_length_m();
     record.times.total_ms = Ms(t1 - t0);
     stages.Time(frame, pipeline.pose_range(), report.pose, record.times);
     run.frames.push_back(record);

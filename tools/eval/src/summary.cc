@@ -17,14 +17,19 @@ void Finish(KindResult& k) {
 void Accumulate(CaseResult& into, const RunRecord& run, const MetricOptions& options) {
   ++into.runs;
   into.frames += run.frames.size();
-  for (const FrameRecord& f : run.frames)
+  for (const FrameRecord& f : run.frames) {
     if (!f.pose_ok) ++into.pose_failures;
+    if (RoleOf(f, options) == FrameRole::kRunEnd) ++into.run_end_frames;
+  }
   std::vector<FeatureOutcome> outcomes = EvaluateFeatures(run, options);
   into.outcomes.insert(into.outcomes.end(), outcomes.begin(), outcomes.end());
   into.straight.Add(EvaluateStraight(run, options));
   const RunErrors errors = CollectErrors(run, options);
   into.elbow.samples.Add(errors.elbow);
   into.tee.samples.Add(errors.tee);
+  into.inside.samples.Add(CollectInsideErrors(run));
+  std::vector<BendOutcome> bends = EvaluateBends(run);
+  into.bends.insert(into.bends.end(), bends.begin(), bends.end());
 }
 
 void FinishCase(CaseResult& c) {
@@ -32,6 +37,35 @@ void FinishCase(CaseResult& c) {
   c.tee.detection = SummarizeDetection(c.outcomes, FeatureKind::kTee);
   Finish(c.elbow);
   Finish(c.tee);
+  Finish(c.inside);
+  std::vector<double> length = c.elbow.samples.length_pct;
+  length.insert(length.end(), c.inside.samples.length_pct.begin(),
+                c.inside.samples.length_pct.end());
+  c.length_all_pct = Summarize(length);
+}
+
+// Through-the-bend figures of a set of bends.
+struct BendFigures {
+  int bends = 0, known_at_exit = 0, reached_end = 0, reacquired = 0;
+  std::vector<double> exit_pct, first_arc_m, reacquire_m;
+};
+
+BendFigures Figures(const std::vector<BendOutcome>& bends) {
+  BendFigures f;
+  for (const BendOutcome& b : bends) {
+    ++f.bends;
+    if (b.length_known_at_exit) {
+      ++f.known_at_exit;
+      f.exit_pct.push_back(*b.length_at_exit_pct);
+    }
+    if (b.first_length_arc_m) f.first_arc_m.push_back(*b.first_length_arc_m);
+    if (b.reached_end) ++f.reached_end;
+    if (b.reacquire_m) {
+      ++f.reacquired;
+      f.reacquire_m.push_back(*b.reacquire_m);
+    }
+  }
+  return f;
 }
 
 }  // namespace
@@ -140,6 +174,41 @@ std::vector<TargetCheck> CheckTargets(const SuiteResult& result) {
   error("r_B |error| median", all.tee.radius_pct, false, 5.0, "%", 1.0);
   error("dx_E |error| median", all.elbow.distance_m, false, 5.0, "cm", 100.0);
   error("dx_T |error| median", all.tee.distance_m, false, 5.0, "cm", 100.0);
+
+  // Issue 11, through the bend (only when the suite enters a bend).
+  const BendFigures b = Figures(all.bends);
+  if (b.bends > 0) {
+    const double known = 100.0 * b.known_at_exit / b.bends;
+    checks.push_back({"l_E known before leaving the bend",
+                      fmt::format("{}/{} ({:.1f} %)", b.known_at_exit, b.bends, known), ">= 90 %",
+                      known >= 90.0});
+    double worst = -1.0;
+    std::string worst_case = "no estimates";
+    bool every = true;
+    for (const CaseResult& c : result.cases) {
+      if (c.bends.empty()) continue;
+      if (c.length_all_pct.count == 0) {
+        every = false;
+        worst_case = c.name + ": none";
+        continue;
+      }
+      if (c.length_all_pct.median_abs > worst) {
+        worst = c.length_all_pct.median_abs;
+        if (every) worst_case = fmt::format("{:.2f} % ({})", worst, c.name);
+      }
+    }
+    checks.push_back({"l_E |error| median, worst bend case", worst_case, "<= 5 %",
+                      every && worst >= 0.0 && worst <= 5.0});
+    if (b.reached_end > 0) {
+      const TimeSummary r = SummarizeTimes(b.reacquire_m);
+      checks.push_back({"pose re-acquired after the elbow end",
+                        r.count == 0 ? fmt::format("0/{}", b.reached_end)
+                                     : fmt::format("{}/{}, median {:.2f} max {:.2f} m",
+                                                   b.reacquired, b.reached_end, r.median, r.max),
+                        "all, <= 0.5 m",
+                        b.reacquired == b.reached_end && r.count > 0 && r.max <= 0.5});
+    }
+  }
   return checks;
 }
 
@@ -248,6 +317,51 @@ std::string FormatTable(const SuiteResult& r) {
                        Known(k.samples)));
     }
   }
+  if (r.all.bends.size() > 0) {
+    line("");
+    line(
+        "Inside the bend: every frame with the camera inside an elbow (truth dx_E = -arc "
+        "travelled), |error| median / p95 / signed bias; a frame not classified elbow is unknown");
+    line(fmt::format("{:<{}}  {:>6}  {:>22}  {:>22}  {:>22}  {:>22}  {:>15}", "case", width,
+                     "frames", "theta_E deg", "R_E %", "dx_E(-arc) cm", "l_E %",
+                     "known% t/R/dx/l"));
+    for (const CaseResult* c : rows) {
+      const KindResult& k = c->inside;
+      if (k.samples.frames == 0) continue;
+      line(fmt::format("{:<{}}  {:>6}  {:>22}  {:>22}  {:>22}  {:>22}  {:>15}", c->name, width,
+                       k.samples.frames, Errors(k.theta_deg, 1.0, 2), Errors(k.radius_pct, 1.0, 1),
+                       Errors(k.distance_m, 100.0, 1), Errors(k.length_pct, 1.0, 1),
+                       Known(k.samples)));
+    }
+    line("");
+    line(
+        "Through the bend, per bend case: l_E over every elbow frame reporting it (approach and "
+        "inside) |error| median / p95 / bias; known at exit = l_E reported at the last inside "
+        "frame; first known = arc travelled when first reported inside; re-acquired = true "
+        "distance past the elbow end of the first trusted fitted pose");
+    line(fmt::format("{:<{}}  {:>5}  {:>22}  {:>13}  {:>17}  {:>13}  {:>22}", "case", width,
+                     "bends", "l_E % all frames", "known at exit", "exit |err| % max",
+                     "first known m", "re-acquired m med/max"));
+    for (const CaseResult* c : rows) {
+      if (c->bends.empty()) continue;
+      const BendFigures b = Figures(c->bends);
+      const TimeSummary exit = SummarizeTimes([&] {
+        std::vector<double> a;
+        for (double e : b.exit_pct) a.push_back(std::abs(e));
+        return a;
+      }());
+      const TimeSummary first = SummarizeTimes(b.first_arc_m);
+      const TimeSummary reacq = SummarizeTimes(b.reacquire_m);
+      line(fmt::format("{:<{}}  {:>5}  {:>22}  {:>13}  {:>17}  {:>13}  {:>22}", c->name, width,
+                       b.bends, Errors(c->length_all_pct, 1.0, 1), Rate(b.known_at_exit, b.bends),
+                       exit.count ? fmt::format("{:.1f}", exit.max) : "-",
+                       first.count ? fmt::format("{:.2f}", first.max) : "-",
+                       b.reached_end == 0 ? "(run ends inside)"
+                       : reacq.count      ? fmt::format("{}/{} {:.2f} / {:.2f}", b.reacquired,
+                                                        b.reached_end, reacq.median, reacq.max)
+                                          : fmt::format("0/{}", b.reached_end)));
+    }
+  }
   line("");
   line(
       "Stage time per frame, ms (this machine; reporting only): median / p95 / max over frames "
@@ -260,6 +374,11 @@ std::string FormatTable(const SuiteResult& r) {
   line(fmt::format("  pipeline    {:>28}  (n={}, EtdePipeline::Process)", Time(r.times.total),
                    r.times.total.count));
   line(fmt::format("  pose fit failed in {} of {} frames", r.all.pose_failures, r.all.frames));
+  if (r.all.run_end_frames > 0)
+    line(fmt::format(
+        "  {} frames at the end of a simulated pipeline (its end inside the pose range) are not "
+        "scored as straight pipe",
+        r.all.run_end_frames));
   if (r.check_targets) {
     line("");
     line("Targets (issue 5, over the whole suite)");
@@ -331,6 +450,7 @@ Json CaseJson(const CaseResult& c, bool with_outcomes) {
   j["runs"] = c.runs;
   j["frames"] = c.frames;
   j["pose_failures"] = c.pose_failures;
+  j["run_end_frames"] = c.run_end_frames;
   j["straight"] = {{"frames", c.straight.frames},
                    {"length_m", c.straight.length_m},
                    {"false_frames", c.straight.false_frames},
@@ -339,6 +459,27 @@ Json CaseJson(const CaseResult& c, bool with_outcomes) {
                    {"pose_failures", c.straight.pose_failures}};
   j["elbow"] = KindJson(c.elbow);
   j["tee"] = KindJson(c.tee);
+  j["inside"] = {{"frames", c.inside.samples.frames},
+                 {"errors",
+                  {{"theta_deg", ErrorJson(c.inside.theta_deg)},
+                   {"radius_pct", ErrorJson(c.inside.radius_pct)},
+                   {"distance_m", ErrorJson(c.inside.distance_m)},
+                   {"length_pct", ErrorJson(c.inside.length_pct)}}},
+                 {"length_all_frames_pct", ErrorJson(c.length_all_pct)}};
+  Json bends = Json::array();
+  for (const BendOutcome& b : c.bends) {
+    bends.push_back({{"seed", b.seed},
+                     {"id", b.truth.id},
+                     {"radius_m", b.truth.radius_m},
+                     {"length_m", b.truth.length_m},
+                     {"inside_frames", b.inside_frames},
+                     {"length_known_at_exit", b.length_known_at_exit},
+                     {"length_at_exit_pct", OptJson(b.length_at_exit_pct)},
+                     {"first_length_arc_m", OptJson(b.first_length_arc_m)},
+                     {"reached_end", b.reached_end},
+                     {"reacquire_m", OptJson(b.reacquire_m)}});
+  }
+  j["bends"] = bends;
   if (with_outcomes) {
     Json features = Json::array();
     for (const FeatureOutcome& o : c.outcomes) {

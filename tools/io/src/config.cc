@@ -121,6 +121,8 @@ class YamlDumper : public ParamVisitor {
     if (name == "tracker")
       return "Tracked features: per-frame estimates fused per elbow / tee with sigma "
              "(FeatureTracker, not in the paper); sigma model from tools/eval/calibrate_tracker.py";
+    if (name == "bend")
+      return "Through the elbow: pose carried by odometry, l_E from inside (BendNavigator)";
     return {};
   }
   static std::string Allowed(double min, double max, std::string_view unit) {
@@ -135,6 +137,7 @@ class YamlDumper : public ParamVisitor {
     for (int precision = 1; precision <= 17; ++precision) {
       char buffer[40];
       std::snprintf(buffer, sizeof buffer, "%.*g", precision, degrees);
+      if (std::string_view(buffer).find('e') != std::string_view::npos) continue;  // "9e+01"
       const std::optional<double> back = detail::ParseNumber<double>(buffer);
       if (back && DegToRad(*back) == radians) return buffer;
     }

@@ -76,6 +76,19 @@ void TrackedJson(Json& j, const char* name, const char* sigma_name, const Tracke
   j[sigma_name] = angle ? Number(RadToDeg(v.sigma)) : Number(v.sigma);
 }
 
+Json BendJson(const BendReport& bend) {
+  if (bend.state == BendState::kNone) return nullptr;
+  Json j = Json::object();
+  j["state"] = std::string(ToString(bend.state));
+  j["start_distance_m"] = Number(bend.start_distance_m);
+  j["arc_m"] = Number(bend.arc_m);
+  j["remaining_m"] = Number(bend.remaining_m);
+  j["theta_deg"] = DirectionDegrees(bend.theta);
+  j["radius_m"] = Number(bend.radius);
+  j["length_m"] = Number(bend.length);
+  return j;
+}
+
 }  // namespace
 
 Json TracksToJson(const FeatureTracks& tracks) {
@@ -115,6 +128,7 @@ Json ReportToJson(const FrameReport& report) {
   j["pose"] = PoseJson(report.pose);
   j["elbow"] = report.pipe_type == PipeType::kElbow ? FeatureJson(report.elbow) : Json(nullptr);
   j["tee"] = report.pipe_type == PipeType::kTee ? FeatureJson(report.tee) : Json(nullptr);
+  j["bend"] = BendJson(report.bend);
   return j;
 }
 

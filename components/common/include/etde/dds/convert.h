@@ -54,6 +54,9 @@ ElbowEstimate ElbowFromWire(const etde_msg_ElbowEstimate& msg);
 void TeeToWire(const TeeEstimate& e, etde_msg_TeeEstimate& msg);
 TeeEstimate TeeFromWire(const etde_msg_TeeEstimate& msg);
 
+void BendToWire(const BendReport& bend, etde_msg_BendReport& msg);
+BendReport BendFromWire(const etde_msg_BendReport& msg);
+
 void ReportToWire(const FrameReport& report, etde_msg_FrameReport& msg);
 FrameReport ReportFromWire(const etde_msg_FrameReport& msg);
 

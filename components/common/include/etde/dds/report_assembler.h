@@ -30,8 +30,10 @@ class ReportAssembler {
   // Opens frame `meta.index`'s report. `work_sent`: the work items went out (the pose was
   // trusted); otherwise the report needs no results (EtdePipeline does not run EDE/TDE either).
   // `pose_held`: the pose is the held one (FeatureAwarePoseEstimator::held()).
-  void Open(const FrameMeta& meta, const PoseResult& pose, bool pose_held, bool work_sent,
-            std::int64_t publish_ns, std::int64_t now_mono_ns);
+  // `bend`: the navigator's state for this frame (FeatureAwarePoseEstimator::bend()), applied to
+  // the fused report with ApplyBend when it is popped (as EtdePipeline does).
+  void Open(const FrameMeta& meta, const PoseResult& pose, bool pose_held, const BendReport& bend,
+            bool work_sent, std::int64_t publish_ns, std::int64_t now_mono_ns);
   // Returns false when no open report waits for it (late or unknown frame).
   bool AddElbow(const ElbowEstimate& e);
   bool AddTee(const TeeEstimate& e);

@@ -7,8 +7,12 @@
 //               (2.0 + 0.5 = 2.5 m by default): nothing of a feature farther than the ETDE band's
 //               far end can be in the band, the margin absorbs pose error and early sightings.
 //   straight  — the camera is in a straight pipe and no feature starts within H.
-//   inside    — the camera is inside an elbow or a tee (no score: the paper's framework looks
-//               ahead from straight pipe).
+//   inside    — the camera is inside an elbow or a tee (no detection score; inside an elbow the
+//               frames are scored through the bend, CollectInsideErrors / EvaluateBends).
+//   run end   — straight pipe, but the simulated pipeline ends inside the pose range (its far
+//               band, pose_far_m ahead, lies past the end of the run): not straight-pipe frames
+//               (the pose fit has no far band to fit; these were 23 of the 98 "straight-pipe
+//               pose failures" of each paper run before issue 11). Not scored.
 // A false detection is a straight frame classified elbow or tee.
 // A feature's window is its approach frames. It is *covered* when the window reaches at least
 // from Δx ≥ etde_far_m down to Δx ≤ etde_near_m (a run cut short by --frames-limit may not).
@@ -37,7 +41,7 @@ struct MetricOptions {
   int persistence_frames = 2;
 };
 
-enum class FrameRole { kStraight, kApproach, kInside };
+enum class FrameRole { kStraight, kApproach, kInside, kRunEnd };
 FrameRole RoleOf(const FrameRecord& record, const MetricOptions& options);
 
 // (est − truth) wrapped into (-180, 180] degrees.
@@ -89,6 +93,32 @@ struct RunErrors {
   }
 };
 RunErrors CollectErrors(const RunRecord& run, const MetricOptions& options);
+
+// Through the bend (issue 11). Inside frames: the camera inside an elbow (truth), scored against
+// that elbow with Δx_E = −arc travelled (docs/conventions.md): every inside frame counts in
+// `frames`; a frame not classified elbow has all four parameters unknown.
+ErrorSamples CollectInsideErrors(const RunRecord& run);
+
+// One elbow the camera enters, from its first inside frame on.
+//   length_known_at_exit: l_E is reported at the last frame inside the elbow (known before the
+//     camera leaves it); length_at_exit_pct its error there.
+//   first_length_arc_m: the true arc travelled at the first inside frame reporting l_E.
+//   reacquire_m: true station past the elbow end E_E (= S_E + l_E) of the first frame in the
+//     following straight whose pose is this frame's trusted fit (not held or carried) and whose
+//     report is no longer inside the bend; nullopt when none (reached_end: the run has frames
+//     past E_E at all).
+struct BendOutcome {
+  std::string case_name;
+  std::uint64_t seed = 0;
+  TruthFeature truth;  // as seen at the first inside frame
+  int inside_frames = 0;
+  bool length_known_at_exit = false;
+  std::optional<double> length_at_exit_pct;
+  std::optional<double> first_length_arc_m;
+  bool reached_end = false;
+  std::optional<double> reacquire_m;
+};
+std::vector<BendOutcome> EvaluateBends(const RunRecord& run);
 
 // The q-quantile (0 ≤ q ≤ 1) by linear interpolation between the closest ranks of the sorted
 // values (numpy's default): x[(n−1)q]. nullopt when empty.

@@ -19,11 +19,12 @@ PipeType PipeTypeOf(FeatureKind kind);
 // Ground truth of one feature as seen from one frame (docs/conventions.md definitions).
 struct TruthFeature {
   FeatureKind kind = FeatureKind::kElbow;
-  int id = 0;             // identifies the feature within its run (the scenario segment index)
-  double distance_m = 0;  // Δx_E to S_E or Δx_T to O_T, along X_S
-  double theta = 0;       // θ_E or θ_T, radians
-  double radius_m = 0;    // R_E or r_B
-  double length_m = 0;    // l_E or l_T
+  int id = 0;                  // identifies the feature within its run (the scenario segment index)
+  double distance_m = 0;       // Δx_E to S_E or Δx_T to O_T, along X_S
+  double theta = 0;            // θ_E or θ_T, radians
+  double radius_m = 0;         // R_E or r_B
+  double length_m = 0;         // l_E or l_T
+  double start_station_m = 0;  // station of S_E or O_T (an elbow ends at start + l_E)
 };
 
 // The estimate of the class the report gives (elbow estimate for an elbow frame, tee estimate
@@ -60,12 +61,19 @@ inline constexpr double kTrackMatchM = 0.5;
 
 struct FrameRecord {
   std::uint64_t frame = 0;
-  double station_m = 0;              // true position along the centreline
-  double odometer_m = 0;             // what the odometer said (the x axis of the paper's Fig. 20)
-  bool in_straight = true;           // false while the camera is inside an elbow or tee
+  double station_m = 0;     // true position along the centreline
+  double odometer_m = 0;    // what the odometer said (the x axis of the paper's Fig. 20)
+  bool in_straight = true;  // false while the camera is inside an elbow or tee
+  // The simulated pipeline ends inside the pose range (station + pose_far_m + δ_B/2 beyond the
+  // run's end): no straight pipe fills the far band, so the fit has nothing to fit there.
+  bool pipe_ends_in_pose_range = false;
   std::optional<TruthFeature> next;  // the nearest feature ahead (distance_m > 0), if any
+  // The elbow the camera is inside (in_straight false; distance_m = −arc travelled into it).
+  std::optional<TruthFeature> inside;
   PipeType pipe_type = PipeType::kStraight;
   bool pose_ok = false;
+  bool pose_held = false;  // the report's pose is a held or carried one, not this frame's fit
+  BendState bend_state = BendState::kNone;  // the report's bend state (BendNavigator)
   EstimateRecord estimate;
   double pose_rms_m = 0;                 // the pose fit's rms residual (when pose_ok)
   double pose_radius_m = 0;              // its mean wall radius (D_max + D_min) / 4

@@ -24,10 +24,16 @@ struct CaseResult {
   std::string description;
   int runs = 0;
   std::uint64_t frames = 0;
-  int pose_failures = 0;  // over all frames
+  int pose_failures = 0;   // over all frames
+  int run_end_frames = 0;  // role run end: the simulated pipe ends inside the pose range
   std::vector<FeatureOutcome> outcomes;
   StraightStats straight;
   KindResult elbow, tee;
+  // Through the bend (issue 11): inside-frame errors (samples and summaries only), the bends
+  // entered, and l_E over every elbow frame that reports it (approach and inside).
+  KindResult inside;
+  std::vector<BendOutcome> bends;
+  ErrorSummary length_all_pct;
   const KindResult& of(FeatureKind kind) const { return kind == FeatureKind::kElbow ? elbow : tee; }
 };
 

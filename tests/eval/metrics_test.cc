@@ -414,6 +414,26 @@ TEST(ThroughTheBend, LengthAtExitFirstKnownArcAndReacquisition) {
   EXPECT_NEAR(*b.reacquire_m, 7.35 - 7.197, 1e-9);
 }
 
+// The report leaves the bend a few frames before the true end (classified straight there): l_E
+// is known at exit when the last frame still reported inside carried it.
+TEST(ThroughTheBend, LeavingEarlyStillCountsTheLastInsideReport) {
+  RunRecord run = ThroughTheBend();
+  int early = 0;
+  for (FrameRecord& f : run.frames) {
+    if (f.inside && -f.inside->distance_m > 1.0) {
+      f.pipe_type = PipeType::kStraight;
+      f.estimate = EstimateRecord{};
+      ++early;
+    }
+  }
+  ASSERT_EQ(early, 3);  // arcs 1.05, 1.10, 1.15
+  const std::vector<BendOutcome> bends = EvaluateBends(run);
+  ASSERT_EQ(bends.size(), 1u);
+  EXPECT_TRUE(bends[0].length_known_at_exit);
+  EXPECT_NEAR(*bends[0].length_at_exit_pct, 2.0, 1e-9);
+  EXPECT_EQ(bends[0].inside_frames, 24);
+}
+
 TEST(ThroughTheBend, NoTrustedPoseAfterTheEndIsNotReacquired) {
   RunRecord run = ThroughTheBend();
   for (FrameRecord& f : run.frames)

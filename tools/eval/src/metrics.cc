@@ -214,7 +214,8 @@ std::vector<BendOutcome> EvaluateBends(const RunRecord& run) {
     for (; j < frames.size() && frames[j].inside && frames[j].inside->id == o.truth.id; ++j) {
       const FrameRecord& g = frames[j];
       ++o.inside_frames;
-      const bool known = g.pipe_type == PipeType::kElbow && g.estimate.length;
+      if (g.pipe_type != PipeType::kElbow) continue;  // e.g. leaving early: fitted as straight
+      const bool known = g.estimate.length.has_value();
       if (known && !o.first_length_arc_m)
         o.first_length_arc_m = std::max(0.0, -g.inside->distance_m);
       o.length_known_at_exit = known;

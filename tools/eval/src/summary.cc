@@ -337,7 +337,7 @@ std::string FormatTable(const SuiteResult& r) {
     line(
         "Through the bend, per bend case: l_E over every elbow frame reporting it (approach and "
         "inside) |error| median / p95 / bias; known at exit = l_E reported at the last inside "
-        "frame; first known = arc travelled when first reported inside; re-acquired = true "
+        "frame classified elbow; first known = arc travelled when first reported inside; re-acquired = true "
         "distance past the elbow end of the first trusted fitted pose");
     line(fmt::format("{:<{}}  {:>5}  {:>22}  {:>13}  {:>17}  {:>13}  {:>22}", "case", width,
                      "bends", "l_E % all frames", "known at exit", "exit |err| % max",

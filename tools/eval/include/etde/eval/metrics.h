@@ -100,8 +100,9 @@ RunErrors CollectErrors(const RunRecord& run, const MetricOptions& options);
 ErrorSamples CollectInsideErrors(const RunRecord& run);
 
 // One elbow the camera enters, from its first inside frame on.
-//   length_known_at_exit: l_E is reported at the last frame inside the elbow (known before the
-//     camera leaves it); length_at_exit_pct its error there.
+//   length_known_at_exit: l_E is reported at the last frame inside the elbow that is classified
+//     elbow (the report's last frame in the bend: the navigator leaves δ_xE before its estimated
+//     end), i.e. known before the camera leaves it; length_at_exit_pct its error there.
 //   first_length_arc_m: the true arc travelled at the first inside frame reporting l_E.
 //   reacquire_m: true station past the elbow end E_E (= S_E + l_E) of the first frame in the
 //     following straight whose pose is this frame's trusted fit (not held or carried) and whose

@@ -57,7 +57,7 @@ pose:
   # along_ray: weight residuals by 1/σ, σ ∝ range²/cos(incidence) (ToF amplitude) [true or false]
   weight_by_amplitude: true
   # gravity nearer than this to the pipe axis leaves roll to the previous frame [0.1..89 deg]
-  min_gravity_angle_deg: 1e+01
+  min_gravity_angle_deg: 10
 
 # Feature-aware pose range before an elbow (PoseRangePolicy, not in the paper)
 pose_range:
@@ -133,3 +133,90 @@ tee:
   direction_feature: run_mean
   # outer outliers this near bands.etde_far_m mean the branch is cut off: unknown [0..1 m]
   cut_margin_m: 0.01
+
+# Tracked features: per-frame estimates fused per elbow / tee with sigma (FeatureTracker, not in the paper); sigma model from tools/eval/calibrate_tracker.py
+tracker:
+  # track detected elbows and tees (fused parameters with σ) [true or false]
+  enabled: true
+  # χ² gates (association, fusion) at this [0.5..100 σ]
+  gate_sigma: 3
+  # a parameter gated out this often in a row restarts from the newest measurement [1..1000]
+  max_rejections: 3
+  # detections before a track is confirmed [1..1000]
+  confirm_detections: 3
+  # a tentative track not detected over this odometer distance is dropped [0..100 m]
+  tentative_timeout_m: 0.5
+  # a confirmed track with unknown distance is closed after this without a detection [0..1000 m]
+  lost_after_m: 2.5
+  # a track is closed when its distance is below -(length + this) [0..100 m]
+  close_margin_m: 0.2
+  # detections nearer than this belong to the track but are not fused [-10..10 m]
+  min_update_distance_m: 0
+  # odometer random walk: distance variance grows by this squared per metre [0..1 m]
+  odometry_sigma_per_m: 0.01
+  # evidence factor sqrt(1 + (pose rms residual / this)^2) on every per-frame σ [1e-06..1 m]
+  pose_rms_ref_m: 0.01
+  # per-frame σ at distance 0 [0..90 deg]
+  elbow_theta_sigma_deg: 0.3014
+  # per-frame σ growth per m [0..90 deg]
+  elbow_theta_sigma_per_m_deg: 0
+  # per-frame σ growth with 1 m / (visible extent + 0.05 m) [0..90 deg]
+  elbow_theta_sigma_edge_deg: 0.00985
+  # σ fusion does not average out [0..90 deg]
+  elbow_theta_floor_deg: 0.08329
+  # per-frame σ at distance 0 [0..10]
+  elbow_radius_sigma_rel: 0.004224
+  # per-frame σ growth per metre of distance [0..10]
+  elbow_radius_sigma_per_m_rel: 0
+  # per-frame σ growth with 1 m / (visible extent + 0.05 m) [0..10]
+  elbow_radius_sigma_edge_rel: 0.001845
+  # σ fusion does not average out [0..10]
+  elbow_radius_floor_rel: 0
+  # per-frame σ at distance 0 [0..10 m]
+  elbow_distance_sigma_m: 0.001418
+  # per-frame σ growth per metre of distance [0..10 m]
+  elbow_distance_sigma_per_m_m: 0
+  # per-frame σ growth with 1 m / (visible extent + 0.05 m) [0..10 m]
+  elbow_distance_sigma_edge_m: 0.0005027
+  # σ fusion does not average out [0..10 m]
+  elbow_distance_floor_m: 0
+  # per-frame σ at distance 0 [0..10]
+  elbow_length_sigma_rel: 0.000114
+  # per-frame σ growth per metre of distance [0..10]
+  elbow_length_sigma_per_m_rel: 0
+  # per-frame σ growth with 1 m / (visible extent + 0.05 m) [0..10]
+  elbow_length_sigma_edge_rel: 0.02718
+  # σ fusion does not average out [0..10]
+  elbow_length_floor_rel: 0.005536
+  # per-frame σ at distance 0 [0..90 deg]
+  tee_theta_sigma_deg: 0.08848
+  # per-frame σ growth per m [0..90 deg]
+  tee_theta_sigma_per_m_deg: 0.329
+  # per-frame σ growth with 1 m / (visible extent + 0.05 m) [0..90 deg]
+  tee_theta_sigma_edge_deg: 0.02428
+  # σ fusion does not average out [0..90 deg]
+  tee_theta_floor_deg: 0.1895
+  # per-frame σ at distance 0 [0..10]
+  tee_radius_sigma_rel: 0.003236
+  # per-frame σ growth per metre of distance [0..10]
+  tee_radius_sigma_per_m_rel: 0
+  # per-frame σ growth with 1 m / (visible extent + 0.05 m) [0..10]
+  tee_radius_sigma_edge_rel: 0.003414
+  # σ fusion does not average out [0..10]
+  tee_radius_floor_rel: 0.002583
+  # per-frame σ at distance 0 [0..10 m]
+  tee_distance_sigma_m: 0.003129
+  # per-frame σ growth per metre of distance [0..10 m]
+  tee_distance_sigma_per_m_m: 0
+  # per-frame σ growth with 1 m / (visible extent + 0.05 m) [0..10 m]
+  tee_distance_sigma_edge_m: 0.001628
+  # σ fusion does not average out [0..10 m]
+  tee_distance_floor_m: 0.00267
+  # per-frame σ at distance 0 [0..10]
+  tee_length_sigma_rel: 0.003236
+  # per-frame σ growth per metre of distance [0..10]
+  tee_length_sigma_per_m_rel: 0
+  # per-frame σ growth with 1 m / (visible extent + 0.05 m) [0..10]
+  tee_length_sigma_edge_rel: 0.003414
+  # σ fusion does not average out [0..10]
+  tee_length_floor_rel: 0.002583

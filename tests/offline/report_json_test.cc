@@ -203,17 +203,17 @@ TEST(ReportJson, TracksFollowTheFrameKeysWithValueAndSigmaInConventionUnits) {
   b.detections = 1;
   const auto j = nlohmann::ordered_json::parse(ReportToJsonLine(StraightReport(), tracks));
   EXPECT_EQ(Keys(j), (std::vector<std::string>{"frame", "odometer_m", "pipe_type", "pose", "elbow",
-                                               "tee", "tracks"}));
+                                               "tee", "bend", "tracks"}));
   // The keys before "tracks" are exactly the per-frame JSON.
   auto without = j;
   without.erase("tracks");
   EXPECT_EQ(without.dump(), ReportToJsonLine(StraightReport()));
   ASSERT_EQ(j["tracks"].size(), 2u);
   const auto& t = j["tracks"][0];
-  EXPECT_EQ(Keys(t), (std::vector<std::string>{
-                         "id", "kind", "status", "first_seen_odometer_m", "detections",
-                         "theta_deg", "theta_sigma_deg", "radius_m", "radius_sigma_m",
-                         "distance_m", "distance_sigma_m", "length_m", "length_sigma_m"}));
+  EXPECT_EQ(Keys(t), (std::vector<std::string>{"id", "kind", "status", "first_seen_odometer_m",
+                                               "detections", "theta_deg", "theta_sigma_deg",
+                                               "radius_m", "radius_sigma_m", "distance_m",
+                                               "distance_sigma_m", "length_m", "length_sigma_m"}));
   EXPECT_EQ(t["id"], 3);
   EXPECT_EQ(t["kind"], "elbow");
   EXPECT_EQ(t["status"], "confirmed");

@@ -57,7 +57,7 @@ pose:
   # along_ray: weight residuals by 1/σ, σ ∝ range²/cos(incidence) (ToF amplitude) [true or false]
   weight_by_amplitude: true
   # gravity nearer than this to the pipe axis leaves roll to the previous frame [0.1..89 deg]
-  min_gravity_angle_deg: 1e+01
+  min_gravity_angle_deg: 10
 
 # Feature-aware pose range before an elbow (PoseRangePolicy, not in the paper)
 pose_range:
@@ -73,6 +73,15 @@ pose_range:
   follow_feature: true
   # an elbow detected with its distance unknown is taken to start at etde_near_m [true or false]
   assume_start_on_detection: true
+
+# Through the elbow: pose carried by odometry, l_E from inside (BendNavigator)
+bend:
+  # carry the pose through an elbow by odometry and measure l_E from inside the bend [true or false]
+  enabled: true
+  # odometer wheel contact direction in the camera Y-Z plane (90: bottom) [-180..180 deg]
+  wheel_angle_deg: 90
+  # correct the odometer in a bend for the wheel's path R_E - r cos(wheel - theta_E) [true or false]
+  wheel_path: true
 
 # Elbow / tee detection by concentric annuli (§4.2), Table 4
 detection:

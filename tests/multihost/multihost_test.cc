@@ -468,6 +468,36 @@ TEST(Multihost, TetherCannotStallThePig) {
       static_cast<double>(back.front()["received_ns"].get<std::int64_t>() - t_restore) * 1e-9;
   std::printf("surface: first report %.0f ms after the tether came back\n", back_s * 1e3);
   EXPECT_LE(back_s, 2.0);
+
+  // No silent gap: every report the on-board record has, between the surface's first and last
+  // report, reached the surface or is named in a "missed_reports" event of the surface's log.
+  const std::vector<json> surface = Reports(dir, "surface");
+  ASSERT_FALSE(surface.empty());
+  const std::uint64_t first_frame = surface.front()["frame"].get<std::uint64_t>();
+  const std::uint64_t last_frame = surface.back()["frame"].get<std::uint64_t>();
+  std::set<std::uint64_t> accounted;
+  for (const auto& r : surface) accounted.insert(r["frame"].get<std::uint64_t>());
+  std::uint64_t missed = 0;
+  for (const auto& line : ReadLines(dir + "/surface_events.jsonl")) {
+    const json e = json::parse(line);
+    if (e.value("event", "") != "missed_reports") continue;
+    missed += e["count"].get<std::uint64_t>();
+    for (auto f = e["first_frame"].get<std::uint64_t>(); f <= e["last_frame"].get<std::uint64_t>();
+         ++f) {
+      accounted.insert(f);
+    }
+  }
+  std::size_t silent = 0, onboard_in_range = 0;
+  for (const auto& r : onboard) {
+    const std::uint64_t f = r["frame"].get<std::uint64_t>();
+    if (f < first_frame || f > last_frame) continue;
+    ++onboard_in_range;
+    silent += accounted.count(f) == 0;
+  }
+  std::printf("surface: %zu reports, %llu missed and named in its events log, %zu silent\n",
+              surface.size(), static_cast<unsigned long long>(missed), silent);
+  EXPECT_GT(onboard_in_range, 500u);
+  EXPECT_EQ(silent, 0u) << "reports lost on the tether without a missed_reports event";
 }
 
 // 4 (Security, issue 10): the split pipeline with every process under its own DDS Security

@@ -24,3 +24,10 @@ add_test(NAME docs_offline_schema
                  --source-dir ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs_references docs_references_selftest docs_glossary
                      docs_glossary_selftest docs_offline_schema PROPERTIES LABELS docs)
+add_test(NAME docs_qos_table
+         COMMAND ${ETDE_DEBIAN_PYTHON3} ${docs_dir}/check_qos_table.py
+                 --pose $<TARGET_FILE:etde-pose> --config ${PROJECT_SOURCE_DIR}/config/etde.yaml
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME docs_qos_table_selftest
+         COMMAND ${ETDE_DEBIAN_PYTHON3} ${docs_dir}/check_qos_table.py --self-test)
+set_tests_properties(docs_qos_table docs_qos_table_selftest PROPERTIES LABELS docs)

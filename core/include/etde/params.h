@@ -50,7 +50,7 @@ struct PoseParams {
   double max_ovality = 0.1;           // (D_max - D_min) / D_max above this is implausible
   double outlier_threshold_m = 0.03;  // points farther than this from the model are rejected
   // Fewer inliers than this and the fit is not trusted. M/2: a model explaining fewer than half
-  // of the cells has likely fitted wrong points (measured: wrong fits ≤ 30 of 64, good ≥ 45).
+  // of the cells has likely fitted wrong points (docs/results.md, "pose.min_inliers").
   int min_inliers = 32;
   // along_ray only: weight each residual by the inverse of its expected range noise,
   // σ ∝ range²/cos(incidence) (the ToF amplitude model, docs/glossary.md), so the fit is maximum-
@@ -61,11 +61,11 @@ struct PoseParams {
 };
 
 // Feature-aware pose range (PoseRangePolicy, pose_range_policy.h). Once an elbow's start S_E is
-// predicted inside the pose range, its curved wall tilts the §4.1 fit (measured 1–3° and 13–29 mm
-// at Δx_E 0.9–1.05 m, up to 18° nearer). The far end is cut to the predicted S_E − margin while
+// predicted inside the pose range, its curved wall tilts the §4.1 fit by degrees
+// (docs/results.md, "pose_range itself"). The far end is cut to the predicted S_E − margin while
 // the range keeps min_span_m; below that the last trusted pose is held (the camera is assumed to
 // keep its attitude in the pipe) for at most max_hold_m of odometer. Tees are not tracked: the
-// fit's outlier rejection already removes a branch opening (measured tilt ≤ 0.11° up to O_T).
+// fit's outlier rejection already removes a branch opening (a tilt of about 0.1°).
 struct PoseRangeParams {
   bool enabled = true;  // false: the paper's fixed bands.pose_near_m..pose_far_m
   // Kept between the cut pose range and the predicted S_E: the Δx_E scatter before the cut

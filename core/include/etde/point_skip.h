@@ -7,7 +7,8 @@
 // It is as uniform as a stride of N_p along the row-major buffer (one point in N_p, on a regular
 // grid), but reads far less memory: a 1-D stride of 8 points (128 bytes) touches every other
 // 64-byte cache line of the whole frame, the lattice only a quarter of the rows (a quarter of the
-// lines). Measured: the SCS transform of a DRAM-cold 640×480 frame ~3× faster.
+// lines), so the SCS transform of a frame that is not in cache is several times faster
+// (docs/results.md, "Defaults chosen from measurements").
 // An unorganized cloud (height 1) keeps the linear stride: every N_p-th point.
 #pragma once
 

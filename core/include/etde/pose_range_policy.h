@@ -2,9 +2,9 @@
 // an elbow ahead does not enter it.
 //
 // The paper fits the pose in a fixed X_C range (§6.1: 0.5–1.2 m). Once an elbow starts inside
-// it, the bend's wall is fitted as if it were straight pipe and tilts the pose (measured on the
-// prototype: 1.5° / 13 mm at Δx_E = 1.0 m, 3° / 29 mm at 0.9 m, up to 18° nearer), which
-// corrupts every estimate made under that pose. The policy predicts where the elbow starts in
+// it, the bend's wall is fitted as if it were straight pipe and tilts the pose by degrees and
+// centimetres (docs/results.md, "pose_range itself"), which corrupts every estimate made under
+// that pose. The policy predicts where the elbow starts in
 // the next frame from the last measured Δx_E and the odometer:
 //   s = Δx_E(k_m) − (odometer(k) − odometer(k_m))
 // and returns

@@ -1,4 +1,5 @@
-// The QoS of every etde topic, in one table (README.md and deploy/README.md repeat it).
+// The QoS of every etde topic, in one table. deploy/README.md shows it as `--qos-table` prints
+// it (tests/docs checks that the two agree); the other documents point there.
 // Deadlines derive from the frame period T = 1 / camera.rate_hz: a stream that misses 2.5
 // frames in a row is late, which tolerates one dropped frame plus jitter yet flags a stalled
 // or dead producer within a quarter of a second at 10 Hz.
@@ -7,6 +8,7 @@
 #include <dds/dds.h>
 
 #include <array>
+#include <cstddef>
 #include <string_view>
 
 namespace etde::dds {
@@ -21,9 +23,9 @@ enum class Topic : int {
   kReport,
   kHealth,
   kFeature,
-  kPreview,
+  kPreview,  // the last: kNumTopics counts up to it
 };
-inline constexpr int kNumTopics = 10;
+inline constexpr int kNumTopics = static_cast<int>(Topic::kPreview) + 1;
 
 enum class Reliability { kReliable, kBestEffort };
 enum class Durability { kVolatile, kTransientLocal };
@@ -65,6 +67,15 @@ inline constexpr std::array<TopicQos, kNumTopics> kQosTable = {{
    Durability::kVolatile, "<= 1 Hz, <= 50 kB, for the surface: reliable so a lossy tether repairs a sample (best-effort loses one whenever any of its ~33 IP fragments is lost); keep-last 1 so the writer holds only the newest (48 kB, far below WhcHigh: it never throttles or blocks) and drops an unacknowledged older one; no deadline: there is none while the pose is untrusted, which is no fault (the monitor shows its age)"},
 }};
 // clang-format on
+
+// QosOf(topic) is kQosTable[topic]: row i must be topic i.
+constexpr bool QosTableFollowsTopicOrder() {
+  for (int i = 0; i < kNumTopics; ++i) {
+    if (static_cast<int>(kQosTable[static_cast<std::size_t>(i)].topic) != i) return false;
+  }
+  return true;
+}
+static_assert(QosTableFollowsTopicOrder(), "kQosTable's rows must be in Topic order");
 
 const TopicQos& QosOf(Topic topic);
 

@@ -42,8 +42,8 @@ int ApplySchedulingErrno(const Scheduling& s, pid_t pid = 0);
 // Keeps freed heap memory in the process instead of returning it to the kernel: 4.9 MB frame
 // buffers (Cyclone's serialised samples, reassembled fragments, our copies) come and go every
 // frame, and with glibc's defaults (dynamic mmap threshold, trim at 2x that) every few dozen
-// frames a buffer comes back from the kernel as fresh pages: 1200 first-touch page faults, which
-// measured 20-30 ms inside one dds_write on this VM (etde-dds-bench: page faults per frame).
+// frames a buffer comes back from the kernel as fresh pages: 1200 first-touch page faults inside
+// one dds_write, tens of ms (docs/results.md, "DDS latency on a busy machine").
 // mallopt: M_MMAP_THRESHOLD 32 MiB (glibc's maximum; frames come from the heap, not mmap) and
 // M_TRIM_THRESHOLD 512 MiB (the heap is never trimmed). Called by every Participant.
 // ETDE_GLIBC_MALLOC=1 in the environment skips it (to measure its effect: etde-dds-bench
@@ -52,8 +52,8 @@ void RetainFreedMemory();
 
 // Grows the calling thread's heap by `bytes` and touches every page once, then frees it: with
 // RetainFreedMemory in effect the memory stays mapped and later frame-sized allocations reuse
-// it instead of faulting in fresh pages when the heap first grows to its working size (seen as
-// one 20-30 ms dds_write a second or three into a run). etde-camera does this for ~10 frames.
+// it instead of faulting in fresh pages when the heap first grows to its working size
+// (otherwise one slow dds_write a few seconds into a run). etde-camera does this for ~10 frames.
 void PrefaultHeap(std::size_t bytes);
 
 // Where the calling thread's time went so far: on a CPU and runnable but waiting for one, ns

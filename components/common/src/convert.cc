@@ -12,6 +12,153 @@ bool Finite(double v) {
   return std::isfinite(v);
 }
 
+// Core enum <-> wire enum (idl/etde_msgs.idl), one explicit mapping per direction. Each switch
+// names every enumerator and has no default, so -Wswitch (-Wall -Werror) fails the build when
+// either side gains a value the other lacks. Cyclone's deserializer rejects a wire value outside
+// the IDL enum, so the value after a FromWire switch is unreachable for a received sample; it
+// is the state that trusts nothing.
+etde_msg_PoseStatus ToWire(PoseStatus s) {
+  switch (s) {
+    case PoseStatus::kOk:
+      return etde_msg_POSE_OK;
+    case PoseStatus::kTooFewPoints:
+      return etde_msg_POSE_TOO_FEW_POINTS;
+    case PoseStatus::kNoConvergence:
+      return etde_msg_POSE_NO_CONVERGENCE;
+    case PoseStatus::kImplausibleDiameter:
+      return etde_msg_POSE_IMPLAUSIBLE_DIAMETER;
+    case PoseStatus::kTooManyOutliers:
+      return etde_msg_POSE_TOO_MANY_OUTLIERS;
+    case PoseStatus::kNoGravity:
+      return etde_msg_POSE_NO_GRAVITY;
+  }
+  return etde_msg_POSE_TOO_FEW_POINTS;
+}
+
+PoseStatus FromWire(etde_msg_PoseStatus s) {
+  switch (s) {
+    case etde_msg_POSE_OK:
+      return PoseStatus::kOk;
+    case etde_msg_POSE_TOO_FEW_POINTS:
+      return PoseStatus::kTooFewPoints;
+    case etde_msg_POSE_NO_CONVERGENCE:
+      return PoseStatus::kNoConvergence;
+    case etde_msg_POSE_IMPLAUSIBLE_DIAMETER:
+      return PoseStatus::kImplausibleDiameter;
+    case etde_msg_POSE_TOO_MANY_OUTLIERS:
+      return PoseStatus::kTooManyOutliers;
+    case etde_msg_POSE_NO_GRAVITY:
+      return PoseStatus::kNoGravity;
+  }
+  return PoseStatus::kTooFewPoints;
+}
+
+// The numbers agree too (the offline JSON and the logs print the core value's name, the wire
+// carries the IDL's): a reordered enum on either side fails here.
+static_assert(etde_msg_POSE_OK == static_cast<int>(PoseStatus::kOk));
+static_assert(etde_msg_POSE_TOO_FEW_POINTS == static_cast<int>(PoseStatus::kTooFewPoints));
+static_assert(etde_msg_POSE_NO_CONVERGENCE == static_cast<int>(PoseStatus::kNoConvergence));
+static_assert(etde_msg_POSE_IMPLAUSIBLE_DIAMETER ==
+              static_cast<int>(PoseStatus::kImplausibleDiameter));
+static_assert(etde_msg_POSE_TOO_MANY_OUTLIERS == static_cast<int>(PoseStatus::kTooManyOutliers));
+static_assert(etde_msg_POSE_NO_GRAVITY == static_cast<int>(PoseStatus::kNoGravity));
+
+etde_msg_PipeType ToWire(PipeType t) {
+  switch (t) {
+    case PipeType::kStraight:
+      return etde_msg_PIPE_STRAIGHT;
+    case PipeType::kElbow:
+      return etde_msg_PIPE_ELBOW;
+    case PipeType::kTee:
+      return etde_msg_PIPE_TEE;
+  }
+  return etde_msg_PIPE_STRAIGHT;
+}
+
+PipeType FromWire(etde_msg_PipeType t) {
+  switch (t) {
+    case etde_msg_PIPE_STRAIGHT:
+      return PipeType::kStraight;
+    case etde_msg_PIPE_ELBOW:
+      return PipeType::kElbow;
+    case etde_msg_PIPE_TEE:
+      return PipeType::kTee;
+  }
+  return PipeType::kStraight;
+}
+
+etde_msg_BendState ToWire(BendState s) {
+  switch (s) {
+    case BendState::kNone:
+      return etde_msg_BEND_NONE;
+    case BendState::kApproaching:
+      return etde_msg_BEND_APPROACHING;
+    case BendState::kInside:
+      return etde_msg_BEND_INSIDE;
+    case BendState::kLeaving:
+      return etde_msg_BEND_LEAVING;
+  }
+  return etde_msg_BEND_NONE;
+}
+
+BendState FromWire(etde_msg_BendState s) {
+  switch (s) {
+    case etde_msg_BEND_NONE:
+      return BendState::kNone;
+    case etde_msg_BEND_APPROACHING:
+      return BendState::kApproaching;
+    case etde_msg_BEND_INSIDE:
+      return BendState::kInside;
+    case etde_msg_BEND_LEAVING:
+      return BendState::kLeaving;
+  }
+  return BendState::kNone;
+}
+
+etde_msg_TrackKind ToWire(TrackKind k) {
+  switch (k) {
+    case TrackKind::kElbow:
+      return etde_msg_TRACK_ELBOW;
+    case TrackKind::kTee:
+      return etde_msg_TRACK_TEE;
+  }
+  return etde_msg_TRACK_ELBOW;
+}
+
+TrackKind FromWire(etde_msg_TrackKind k) {
+  switch (k) {
+    case etde_msg_TRACK_ELBOW:
+      return TrackKind::kElbow;
+    case etde_msg_TRACK_TEE:
+      return TrackKind::kTee;
+  }
+  return TrackKind::kElbow;
+}
+
+etde_msg_TrackStatus ToWire(TrackStatus s) {
+  switch (s) {
+    case TrackStatus::kTentative:
+      return etde_msg_TRACK_TENTATIVE;
+    case TrackStatus::kConfirmed:
+      return etde_msg_TRACK_CONFIRMED;
+    case TrackStatus::kClosed:
+      return etde_msg_TRACK_CLOSED;
+  }
+  return etde_msg_TRACK_TENTATIVE;
+}
+
+TrackStatus FromWire(etde_msg_TrackStatus s) {
+  switch (s) {
+    case etde_msg_TRACK_TENTATIVE:
+      return TrackStatus::kTentative;
+    case etde_msg_TRACK_CONFIRMED:
+      return TrackStatus::kConfirmed;
+    case etde_msg_TRACK_CLOSED:
+      return TrackStatus::kClosed;
+  }
+  return TrackStatus::kTentative;
+}
+
 template <typename Msg, typename Estimate>
 void EstimateToWire(const Estimate& e, Msg& msg) {
   msg.frame_index = e.frame_index;
@@ -110,7 +257,7 @@ void WireToFrame(const etde_msg_PointCloudFrame& msg, Frame& frame) {
 }
 
 void PoseToWire(const PoseResult& pose, etde_msg_PoseResult& msg) {
-  msg.status = static_cast<etde_msg_PoseStatus>(pose.status);
+  msg.status = ToWire(pose.status);
   const PipePose& p = pose.pose;
   msg.pose = {p.d_max, p.d_min, p.roll, p.pitch, p.yaw, p.dy, p.dz, p.ovality_angle};
   msg.num_sampled = pose.num_sampled;
@@ -121,7 +268,7 @@ void PoseToWire(const PoseResult& pose, etde_msg_PoseResult& msg) {
 
 PoseResult PoseFromWire(const etde_msg_PoseResult& msg) {
   PoseResult r;
-  r.status = static_cast<PoseStatus>(msg.status);
+  r.status = FromWire(msg.status);
   const etde_msg_PipePose& p = msg.pose;
   r.pose.d_max = p.d_max;
   r.pose.d_min = p.d_min;
@@ -196,7 +343,7 @@ void BendToWire(const BendReport& b, etde_msg_BendReport& msg) {
     known = v.has_value();
     value = v.value_or(0.0);
   };
-  msg.state = static_cast<etde_msg_BendState>(b.state);
+  msg.state = ToWire(b.state);
   put(b.start_distance_m, msg.start_distance_known, msg.start_distance);
   put(b.arc_m, msg.arc_known, msg.arc);
   put(b.remaining_m, msg.remaining_known, msg.remaining);
@@ -210,7 +357,7 @@ BendReport BendFromWire(const etde_msg_BendReport& msg) {
     return known ? std::optional<double>(value) : std::nullopt;
   };
   BendReport b;
-  b.state = static_cast<BendState>(msg.state);
+  b.state = FromWire(msg.state);
   b.start_distance_m = get(msg.start_distance_known, msg.start_distance);
   b.arc_m = get(msg.arc_known, msg.arc);
   b.remaining_m = get(msg.remaining_known, msg.remaining);
@@ -224,7 +371,7 @@ void ReportToWire(const FrameReport& r, etde_msg_FrameReport& msg) {
   msg.frame_index = r.frame_index;
   msg.stamp_ns = r.stamp_ns;
   msg.odometer_m = r.odometer_m;
-  msg.pipe_type = static_cast<etde_msg_PipeType>(r.pipe_type);
+  msg.pipe_type = ToWire(r.pipe_type);
   PoseToWire(r.pose, msg.pose);
   msg.pose_held = r.pose_held;
   msg.elbow_present = r.elbow.has_value();
@@ -242,7 +389,7 @@ FrameReport ReportFromWire(const etde_msg_FrameReport& msg) {
   r.frame_index = msg.frame_index;
   r.stamp_ns = msg.stamp_ns;
   r.odometer_m = msg.odometer_m;
-  r.pipe_type = static_cast<PipeType>(msg.pipe_type);
+  r.pipe_type = FromWire(msg.pipe_type);
   r.pose = PoseFromWire(msg.pose);
   r.pose_held = msg.pose_held;
   if (msg.elbow_present) r.elbow = ElbowFromWire(msg.elbow);
@@ -287,8 +434,8 @@ void TracksToWire(const FeatureTracks& tracks, WireTrackStorage& storage,
     const FeatureTrack& t = tracks.tracks[static_cast<std::size_t>(i)];
     etde_msg_FeatureTrack& w = storage[static_cast<std::size_t>(i)];
     w.id = t.id;
-    w.kind = t.kind == TrackKind::kElbow ? etde_msg_TRACK_ELBOW : etde_msg_TRACK_TEE;
-    w.status = static_cast<etde_msg_TrackStatus>(t.status);
+    w.kind = ToWire(t.kind);
+    w.status = ToWire(t.status);
     w.first_seen_odometer_m = t.first_seen_odometer_m;
     w.last_seen_odometer_m = t.last_seen_odometer_m;
     w.detections = t.detections;
@@ -312,10 +459,8 @@ FeatureTracks TracksFromWire(const etde_msg_FeatureTracks& msg) {
     const etde_msg_FeatureTrack& w = msg.tracks._buffer[i];
     FeatureTrack& t = tracks.tracks[i];
     t.id = w.id;
-    t.kind = w.kind == etde_msg_TRACK_ELBOW ? TrackKind::kElbow : TrackKind::kTee;
-    t.status = w.status == etde_msg_TRACK_CLOSED      ? TrackStatus::kClosed
-               : w.status == etde_msg_TRACK_CONFIRMED ? TrackStatus::kConfirmed
-                                                      : TrackStatus::kTentative;
+    t.kind = FromWire(w.kind);
+    t.status = FromWire(w.status);
     t.first_seen_odometer_m = w.first_seen_odometer_m;
     t.last_seen_odometer_m = w.last_seen_odometer_m;
     t.detections = w.detections;

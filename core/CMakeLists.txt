@@ -3,7 +3,9 @@ add_library(etde_core
   src/params.cc
   src/pipe_geometry.cc
   src/band_sampling.cc
-  src/pose_fit.cc
+  src/elliptic_cylinder.cc
+  src/initial_cylinder.cc
+  src/cylinder_fitter.cc
   src/pose_estimator.cc
   src/pose_range_policy.cc
   src/feature_aware_pose.cc

@@ -1,6 +1,5 @@
 #include "etde/elbow_direction.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -18,23 +17,6 @@ ElbowDirectionEstimator::ElbowDirectionEstimator(const Params& p)
       bands_(static_cast<std::size_t>(
           std::max(1.0, std::ceil((p.bands.etde_far_m - x_near_) / band_width_)))) {}
 
-bool ElbowDirectionEstimator::CircleCentre(const Band& b, double& cy, double& cz) {
-  // Kåsa: minimise Σ(q + D y + E z + F)², q = y² + z², over (D, E, F), coordinates relative
-  // to the band's first point; the centre is (−D/2, −E/2). Normal equations in the sums kept
-  // per band (sy, sz from the running sums shifted to the same origin).
-  const double n = b.count;
-  const double sy = b.sum_y - n * b.y0, sz = b.sum_z - n * b.z0;
-  Eigen::Matrix3d a;
-  a << b.syy, b.syz, sy, b.syz, b.szz, sz, sy, sz, n;
-  const Eigen::Vector3d rhs(-b.sqy, -b.sqz, -b.sq);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a);
-  if (!(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(2))) return false;
-  const Eigen::Vector3d sol = a.ldlt().solve(rhs);
-  cy = b.y0 - 0.5 * sol(0);
-  cz = b.z0 - 0.5 * sol(1);
-  return std::isfinite(cy) && std::isfinite(cz);
-}
-
 std::optional<double> ElbowDirectionEstimator::Estimate(const ScsCloud& points,
                                                         const EllipticWall& wall) {
   std::fill(bands_.begin(), bands_.end(), Band{});
@@ -43,21 +25,10 @@ std::optional<double> ElbowDirectionEstimator::Estimate(const ScsCloud& points,
     const int b = static_cast<int>(std::floor((p.x - x_near_) / band_width_));
     if (b < 0 || b >= n) continue;
     Band& band = bands_[b];
-    if (band.count == 0) {
-      band.y0 = p.y;
-      band.z0 = p.z;
-    }
-    band.sum_y += p.y;
-    band.sum_z += p.z;
-    ++band.count;
+    const Eigen::Vector2d yz(p.y, p.z);
+    if (band.points.count() == 0) band.points = KasaCircleSums(yz);
+    band.points.Add(yz);
     band.inner += wall.RadialOffset(p.y, p.z) < -margin_;
-    const double y = p.y - band.y0, z = p.z - band.z0, q = y * y + z * z;
-    band.syy += y * y;
-    band.syz += y * z;
-    band.szz += z * z;
-    band.sq += q;
-    band.sqy += q * y;
-    band.sqz += q * z;
   }
   // Paper's weighted circular mean: Σ w_i (cos a_i, sin a_i) with w_i = |c_i| is Σ (y_i, z_i).
   double sum_y = 0.0, sum_z = 0.0;
@@ -66,11 +37,15 @@ std::optional<double> ElbowDirectionEstimator::Estimate(const ScsCloud& points,
   for (int i = 0; i < n; ++i) {
     Band& band = bands_[i];
     band.has_centre = false;
-    if (band.count < min_points_) continue;
-    band.cy = band.sum_y / band.count;
-    band.cz = band.sum_z / band.count;
-    if (feature_ == DirectionFeature::kCircleCentre && !CircleCentre(band, band.cy, band.cz))
-      continue;
+    if (band.points.count() < min_points_) continue;
+    Eigen::Vector2d centre = band.points.Mean();
+    if (feature_ == DirectionFeature::kCircleCentre) {
+      const std::optional<Circle2d> circle = band.points.Solve();
+      if (!circle) continue;
+      centre = circle->centre;
+    }
+    band.cy = centre.x();
+    band.cz = centre.y();
     band.has_centre = true;
     if (band.inner == 0) continue;
     first_elbow = std::min(first_elbow, i);

@@ -70,7 +70,7 @@ int CircumferentialCell(float angle, int cells_per_band);
 void SampleBandPoints(const Frame& frame, const PoseParams& pose, const BandParams& bands,
                       SampleSet& out);
 
-struct EllipticCylinder;  // pose_fit.h
+struct EllipticCylinder;  // elliptic_cylinder.h
 
 // Warm start of the sampling: per cell, the pixel that filled it in the previous frame, kept
 // only after a trusted fit and only for the same bands, cell count and frame geometry.

@@ -28,6 +28,7 @@
 #include <optional>
 #include <vector>
 
+#include "etde/circle_fit.h"
 #include "etde/params.h"
 #include "etde/scs_cloud.h"
 #include "etde/wall_model.h"
@@ -43,17 +44,11 @@ class ElbowDirectionEstimator {
 
  private:
   struct Band {
-    double sum_y = 0.0, sum_z = 0.0;
-    int count = 0;
+    KasaCircleSums points;      // the band's (y, z), about its first point: centroid and circle
     int inner = 0;              // inner outliers in the band
     double cy = 0.0, cz = 0.0;  // the band's centre (feature), valid when has_centre
     bool has_centre = false;
-    // Normal equations of the Kåsa fit x² + y² + D y + E z + F = 0 about the band's first point.
-    double y0 = 0.0, z0 = 0.0;
-    double syy = 0.0, syz = 0.0, szz = 0.0, sq = 0.0, sqy = 0.0, sqz = 0.0;
   };
-  // Centre of the circle fitted to a band's points; false when ill-conditioned.
-  static bool CircleCentre(const Band& band, double& cy, double& cz);
 
   double x_near_, band_width_, margin_;
   int min_points_;

@@ -4,8 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
-#include "etde/pose_fit.h"
+#include "etde/elliptic_cylinder.h"
 
 namespace etde {
 
@@ -135,6 +136,130 @@ void RookPass(const Grid& grid, std::array<bool, kMaxPosePoints>& filled, Sample
   out.visited = visited;
 }
 
+// The warm variant's search for one hinted cell (see SampleBandPoints with hints). Every pixel
+// is judged by the X_C at which its ray meets the previous model, never by its measured range;
+// visited() counts the pixels read.
+class HintFollower {
+ public:
+  struct Target {  // the cell to fill: band, cell, and the band's X_C limits
+    int band = 0;
+    int cell = 0;
+    float lo = 0.0f;
+    float hi = 0.0f;
+  };
+  struct Position {
+    std::int64_t row = 0;
+    std::int64_t col = 0;
+  };
+
+  HintFollower(const Grid& grid, const EllipticCylinder& previous, int cells)
+      : grid_(grid), previous_(previous), cells_(cells) {}
+
+  // From the hinted pixel `at`, up to kHintNewtonSteps Newton steps along the image gradient of
+  // the predicted X_C toward the band's centre (a dropout replaced by its first valid
+  // 4-neighbour). The pixel where the steps land in the band, if that is in the target's cell;
+  // else nullopt, with `at` where the steps stopped.
+  std::optional<std::size_t> StepIntoBand(const Target& t, Position& at) {
+    const float target = 0.5f * (t.lo + t.hi);
+    for (int step = 0; step <= kHintNewtonSteps; ++step) {
+      float x = PredictedX(at.row, at.col);
+      if (!std::isfinite(x)) {  // a dropout at the hint: the first valid 4-neighbour instead
+        constexpr int kNeighbours[4][2] = {{0, 1}, {0, -1}, {1, 0}, {-1, 0}};
+        for (const auto& d : kNeighbours) {
+          x = PredictedX(at.row + d[0], at.col + d[1]);
+          if (std::isfinite(x)) {
+            at.row += d[0];
+            at.col += d[1];
+            break;
+          }
+        }
+        if (!std::isfinite(x)) return std::nullopt;
+      }
+      if (x >= t.lo && x < t.hi) {
+        // In the band; taken only in its own cell (a step may cross into the next one).
+        if (AngleCell(at.row, at.col) == t.cell) return PixelOf(at.row, at.col);
+        return std::nullopt;
+      }
+      if (grid_.height <= 1 || step == kHintNewtonSteps) return std::nullopt;
+      const float x_row = Slope(x, PredictedX(at.row + 1, at.col), PredictedX(at.row - 1, at.col));
+      const float x_col = Slope(x, PredictedX(at.row, at.col + 1), PredictedX(at.row, at.col - 1));
+      const float g2 = x_row * x_row + x_col * x_col;
+      if (!(g2 > 0.0f) || !std::isfinite(g2)) return std::nullopt;
+      const float scale = (target - x) / g2;
+      const float d_row = std::clamp(scale * x_row, -kHintMaxJumpPx, kHintMaxJumpPx);
+      const float d_col = std::clamp(scale * x_col, -kHintMaxJumpPx, kHintMaxJumpPx);
+      const Position next{std::clamp<std::int64_t>(at.row + std::lround(d_row), 0,
+                                                   static_cast<std::int64_t>(grid_.height) - 1),
+                          std::clamp<std::int64_t>(at.col + std::lround(d_col), 0,
+                                                   static_cast<std::int64_t>(grid_.width) - 1)};
+      if (next.row == at.row && next.col == at.col) return std::nullopt;
+      at = next;
+    }
+    return std::nullopt;
+  }
+
+  // The first pixel of the square rings of radius 1..kHintSearchRadius around `at` (a patch of
+  // dropouts, or a cell edge the steps crossed) whose ray meets the previous model in the
+  // target's band at an angle in its cell.
+  std::optional<std::size_t> SearchRings(const Target& t, const Position& at) {
+    if (grid_.height <= 1) return std::nullopt;
+    for (int radius = 1; radius <= kHintSearchRadius; ++radius) {
+      for (int dr = -radius; dr <= radius; ++dr) {
+        const int dc_step = (dr == -radius || dr == radius) ? 1 : 2 * radius;
+        for (int dc = -radius; dc <= radius; dc += dc_step) {
+          if (InCell(t, at.row + dr, at.col + dc)) return PixelOf(at.row + dr, at.col + dc);
+        }
+      }
+    }
+    return std::nullopt;
+  }
+
+  std::size_t visited() const { return visited_; }
+
+ private:
+  // X_C at which the ray through pixel (row, col) meets the previous model: depends on the
+  // ray's direction only, never on the measured range. NaN for an invalid pixel or a missed ray.
+  float PredictedX(std::int64_t row, std::int64_t col) {
+    if (row < 0 || col < 0 || row >= grid_.height || col >= grid_.width) {
+      return std::numeric_limits<float>::quiet_NaN();
+    }
+    ++visited_;
+    const PointXYZI& p = grid_.points[PixelOf(row, col)];
+    if (!p.valid()) return std::numeric_limits<float>::quiet_NaN();
+    const Eigen::Vector3d u = Eigen::Vector3d(p.x, p.y, p.z).normalized();
+    return static_cast<float>(RayCylinderRange(previous_, u) * u.x());
+  }
+
+  // The predicted X_C's change per pixel: central, one-sided where a neighbour is invalid, NaN
+  // when both are.
+  static float Slope(float x, float plus, float minus) {
+    if (std::isfinite(plus) && std::isfinite(minus)) return 0.5f * (plus - minus);
+    if (std::isfinite(plus)) return plus - x;
+    return x - minus;  // NaN when minus is NaN
+  }
+
+  // Whether the ray through (row, col) meets the previous model in the target's band and its
+  // angle is in the target's cell.
+  bool InCell(const Target& t, std::int64_t row, std::int64_t col) {
+    const float x = PredictedX(row, col);
+    return x >= t.lo && x < t.hi && AngleCell(row, col) == t.cell;
+  }
+
+  int AngleCell(std::int64_t row, std::int64_t col) const {
+    const PointXYZI& p = grid_.points[PixelOf(row, col)];
+    return CircumferentialCell(std::atan2(p.z, p.y), cells_);
+  }
+
+  std::size_t PixelOf(std::int64_t row, std::int64_t col) const {
+    return static_cast<std::size_t>(row) * grid_.width + static_cast<std::size_t>(col);
+  }
+
+  const Grid& grid_;
+  const EllipticCylinder& previous_;
+  int cells_;
+  std::size_t visited_ = 0;
+};
+
 }  // namespace
 
 int CircumferentialCell(float angle, int cells_per_band) {
@@ -189,109 +314,34 @@ void SampleBandPoints(const Frame& frame, const PoseParams& pose, const BandPara
   Start(pose, bands, out);
   out.warm = true;
   const Grid grid = GridOf(frame);
-  const int cells = out.cells_per_band;
-  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-  std::size_t visited = 0;
-  // X_C at which the ray through pixel (row, col) meets the previous model: depends on the ray's
-  // direction only, never on the measured range. NaN for an invalid pixel or a missed ray.
-  const auto predicted_x = [&](std::int64_t row, std::int64_t col) -> float {
-    if (row < 0 || col < 0 || row >= grid.height || col >= grid.width) return kNaN;
-    ++visited;
-    const PointXYZI& p = grid.points[static_cast<std::size_t>(row) * grid.width + col];
-    if (!p.valid()) return kNaN;
-    const Eigen::Vector3d u = Eigen::Vector3d(p.x, p.y, p.z).normalized();
-    return static_cast<float>(RayCylinderRange(previous, u) * u.x());
-  };
-  // One-sided where a neighbour is invalid, NaN when both are.
-  const auto slope = [](float x, float plus, float minus) {
-    if (std::isfinite(plus) && std::isfinite(minus)) return 0.5f * (plus - minus);
-    if (std::isfinite(plus)) return plus - x;
-    return x - minus;  // NaN when minus is NaN
-  };
+  HintFollower follower(grid, previous, out.cells_per_band);
   std::array<bool, kMaxPosePoints> filled{};
   bool complete = false;
-  for (int slot = 0; slot < 2 * cells && !complete; ++slot) {
+  // 1. Every hinted cell: its pixel, followed into the band, else the rings around it.
+  for (int slot = 0; slot < 2 * out.cells_per_band && !complete; ++slot) {
     if (hints.pixel[slot] < 0) continue;
-    const int band = slot / cells, cell = slot % cells;
-    const float lo = out.band_lo[band], hi = out.band_hi[band];
-    const float target = 0.5f * (lo + hi);
-    std::int64_t row = hints.pixel[slot] / grid.width, col = hints.pixel[slot] % grid.width;
-    // Whether the ray through (r, c) meets the previous model in this cell's band, and its angle
-    // is in the cell.
-    const auto in_cell = [&](std::int64_t r, std::int64_t c) {
-      const float x = predicted_x(r, c);
-      if (!(x >= lo && x < hi)) return false;
-      const PointXYZI& p = grid.points[static_cast<std::size_t>(r) * grid.width + c];
-      return CircumferentialCell(std::atan2(p.z, p.y), cells) == cell;
-    };
-    bool taken = false;
-    for (int step = 0; step <= kHintNewtonSteps; ++step) {
-      float x = predicted_x(row, col);
-      if (!std::isfinite(x)) {  // a dropout at the hint: the first valid 4-neighbour instead
-        constexpr int kNeighbours[4][2] = {{0, 1}, {0, -1}, {1, 0}, {-1, 0}};
-        for (const auto& d : kNeighbours) {
-          x = predicted_x(row + d[0], col + d[1]);
-          if (std::isfinite(x)) {
-            row += d[0];
-            col += d[1];
-            break;
-          }
-        }
-        if (!std::isfinite(x)) break;
-      }
-      const std::size_t pixel = static_cast<std::size_t>(row) * grid.width + col;
-      const PointXYZI& p = grid.points[pixel];
-      if (x >= lo && x < hi) {
-        // In the band; taken only in its own cell (a step may cross into the next one).
-        if (CircumferentialCell(std::atan2(p.z, p.y), cells) == cell) {
-          complete = Take(grid, pixel, band, cell, filled, out);
-          taken = true;
-        }
-        break;
-      }
-      if (grid.height <= 1 || step == kHintNewtonSteps) break;
-      // Newton step toward the band's centre along the image gradient of the predicted X_C.
-      const float x_row = slope(x, predicted_x(row + 1, col), predicted_x(row - 1, col));
-      const float x_col = slope(x, predicted_x(row, col + 1), predicted_x(row, col - 1));
-      const float g2 = x_row * x_row + x_col * x_col;
-      if (!(g2 > 0.0f) || !std::isfinite(g2)) break;
-      const float scale = (target - x) / g2;
-      const float d_row = std::clamp(scale * x_row, -kHintMaxJumpPx, kHintMaxJumpPx);
-      const float d_col = std::clamp(scale * x_col, -kHintMaxJumpPx, kHintMaxJumpPx);
-      const std::int64_t next_row = std::clamp<std::int64_t>(
-          row + std::lround(d_row), 0, static_cast<std::int64_t>(grid.height) - 1);
-      const std::int64_t next_col = std::clamp<std::int64_t>(
-          col + std::lround(d_col), 0, static_cast<std::int64_t>(grid.width) - 1);
-      if (next_row == row && next_col == col) break;
-      row = next_row;
-      col = next_col;
-    }
-    // Rings around the last position (a patch of dropouts, or a cell edge the steps crossed).
-    for (int radius = 1; !taken && grid.height > 1 && radius <= kHintSearchRadius; ++radius) {
-      for (int dr = -radius; dr <= radius && !taken; ++dr) {
-        const int dc_step = (dr == -radius || dr == radius) ? 1 : 2 * radius;
-        for (int dc = -radius; dc <= radius && !taken; dc += dc_step) {
-          if (!in_cell(row + dr, col + dc)) continue;
-          complete = Take(grid, static_cast<std::size_t>(row + dr) * grid.width + (col + dc), band,
-                          cell, filled, out);
-          taken = true;
-        }
-      }
-    }
+    const HintFollower::Target cell{slot / out.cells_per_band, slot % out.cells_per_band,
+                                    out.band_lo[slot / out.cells_per_band],
+                                    out.band_hi[slot / out.cells_per_band]};
+    HintFollower::Position at{hints.pixel[slot] / grid.width, hints.pixel[slot] % grid.width};
+    std::optional<std::size_t> pixel = follower.StepIntoBand(cell, at);
+    if (!pixel) pixel = follower.SearchRings(cell, at);
+    if (pixel) complete = Take(grid, *pixel, cell.band, cell.cell, filled, out);
   }
   out.hinted = out.count;
-  out.visited = visited;
+  out.visited = follower.visited();
   if (complete) {
     out.complete = true;
     return;
   }
-  // The budget rule met by the hints: the cells still empty were cut by the view (or lost with
-  // their surroundings), and looking for them would cost sub-grids of memory traffic.
-  const int budget_cells = (cells * kBudgetFilledPercent + 99) / 100;
+  // 2. The budget rule met by the hints: the cells still empty were cut by the view (or lost
+  // with their surroundings), and looking for them would cost sub-grids of memory traffic.
+  const int budget_cells = (out.cells_per_band * kBudgetFilledPercent + 99) / 100;
   if (out.band_count[0] >= budget_cells && out.band_count[1] >= budget_cells) {
     out.budget_stop = true;
     return;
   }
+  // 3. Otherwise the cold pass, for the cells still empty.
   RookPass(grid, filled, out);
 }
 

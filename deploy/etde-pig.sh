@@ -36,10 +36,9 @@ if [[ "$PKI" != none ]]; then
     }
   done
 fi
-if (($(cat /proc/sys/net/core/rmem_max) < 33554432)); then
-  sysctl -q -w net.core.rmem_max=67108864 || {
-    echo "etde-pig: net.core.rmem_max < 32 MiB and not raisable: run as root" >&2; exit 2; }
-fi
+# The socket buffers the profiles demand (etde-deploy's profiles: receive and send).
+"$(dirname "${BASH_SOURCE[0]}")/socket-buffers" --send || {
+  echo "etde-pig: the profiles' socket buffers cannot be granted: run as root" >&2; exit 2; }
 # SCHED_FIFO priority for every component (ETDE_RT_PRIO, default 20; 0 = ordinary scheduling):
 # see deploy/README.md, "Latency on a busy machine".
 RT_PRIO="${ETDE_RT_PRIO:-20}"

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "etde/dds/scheduling.h"
 #include "etde/dds/signals.h"
 #include "etde/dds/writer_stats.h"
+#include "etde/io/cli.h"
 #include "etde/io/errors.h"
 #include "etde/io/recording.h"
 #include "etde/sim/ground_truth_json.h"
@@ -47,6 +49,7 @@ struct CameraOptions {
   std::string sensor_id;
   int wait_readers = 1;
   double wait_timeout_s = 30.0;
+  fs::path stats;  // --stats: the exit statistics as JSON
 };
 
 // Where frames come from: frame i of a finite sequence (a simulated run or a recording).
@@ -157,36 +160,178 @@ struct WriteProbe {
   }
 };
 
-// Prints p50/p99/max of the dds_write wall time and of its parts, and the five slowest writes
-// (etde-dds-bench parses the "dds_write ms" line).
-void SummarizeWrites(std::vector<WriteProbe>& writes) {
-  if (writes.empty()) return;
-  const auto pct = [&](auto field) {
-    std::vector<double> v;
-    v.reserve(writes.size());
-    for (const WriteProbe& w : writes) v.push_back(field(w));
-    std::sort(v.begin(), v.end());
-    char line[96];
-    std::snprintf(line, sizeof line, "p50=%.3f p99=%.3f max=%.3f", v[v.size() / 2],
-                  v[(v.size() * 99) / 100], v.back());
-    return std::string(line);
+// The frames to publish: frame n of the stream is frame n mod size of the source, or of its
+// first --preload frames, rendered or read once and then published from memory.
+class FrameFeed {
+ public:
+  FrameFeed(FrameSource& source, const CameraOptions& o)
+      : source_(source),
+        preloaded_(o.preload > 0),
+        renumber_(!o.scenario.empty() || o.preload > 0) {
+    if (preloaded_) {
+      const std::uint64_t n = std::min<std::uint64_t>(o.preload, source.size());
+      cache_.resize(n);
+      cache_truth_.resize(n);
+      for (std::uint64_t i = 0; i < n && !StopRequested(); ++i) {
+        source.Get(i, i, cache_[i], cache_truth_[i]);
+        std::fprintf(stderr, "\retde-camera: preloading %llu/%llu",
+                     static_cast<unsigned long long>(i + 1), static_cast<unsigned long long>(n));
+      }
+      std::fprintf(stderr, "\n");
+    }
+    const std::uint64_t run_frames = preloaded_ ? cache_.size() : source.size();
+    size_ = run_frames;
+    total_ = o.count > 0 ? o.count : ((o.loop || preloaded_) ? UINT64_MAX : run_frames);
+  }
+
+  std::uint64_t total() const { return total_; }
+
+  // Stream frame n, stamped now when preloaded (a source stamps its own); `truth_line` gets its
+  // ground truth, empty when there is none or it was written on an earlier pass.
+  etde::Frame& At(std::uint64_t n, std::string& truth_line) {
+    const std::uint64_t i = n % size_;
+    etde::Frame* frame = &live_;
+    if (preloaded_) {
+      frame = &cache_[i];
+      truth_line = n < cache_.size() ? cache_truth_[i] : std::string();
+      frame->meta.stamp_ns = RealtimeNs();
+      frame->meta.has_stamp = true;
+    } else {
+      source_.Get(i, n, live_, truth_line);
+    }
+    // Frame indices keep increasing across loops of the simulator; a recording's own indices
+    // restart on a loop (ETDE resets its warm start on a backward jump).
+    if (renumber_) frame->meta.index = n;
+    return *frame;
+  }
+
+ private:
+  FrameSource& source_;
+  bool preloaded_;
+  bool renumber_;
+  std::vector<etde::Frame> cache_;
+  std::vector<std::string> cache_truth_;
+  etde::Frame live_;
+  std::uint64_t size_ = 0;
+  std::uint64_t total_ = 0;
+};
+
+// What the publish loop did: the frames published, and how long each dds_write took.
+struct PublishStats {
+  std::uint64_t published = 0;
+  std::vector<WriteProbe> writes;  // the first 2^20 writes
+};
+
+// Publishes the feed's frames on `writer` at `rate` until it ends or a stop is requested;
+// writes each published frame's ground truth to `truth_file` when open.
+PublishStats PublishLoop(FrameFeed& feed, dds_entity_t writer, HealthReporter& health, double rate,
+                         const std::string& sensor_id, std::ofstream& truth_file) {
+  PublishStats stats;
+  stats.writes.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(feed.total(), 1u << 20)));
+  std::string truth_line;
+  etde_msg_PointCloudFrame msg{};
+  const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
+  const std::int64_t start_ns = MonotonicNs();
+  for (std::uint64_t n = 0; n < feed.total() && !StopRequested(); ++n) {
+    const std::int64_t due = start_ns + static_cast<std::int64_t>(n) * period_ns;
+    const std::int64_t t0 = MonotonicNs();
+    if (t0 < due) SleepUntilMonotonicNs(due);
+    if (StopRequested()) break;
+    const std::int64_t t1 = MonotonicNs();
+    if (t1 - due > period_ns)
+      health.ReportProblem("source slower than " + std::to_string(rate) + " Hz");
+    const etde::Frame& frame = feed.At(n, truth_line);
+    // publish_ns is taken right before dds_write: camera->X latencies include serialisation,
+    // any WHC throttling and the hand-over to the network, but not the render/copy above.
+    const ThreadTimes before = ReadThreadTimes();
+    FrameToWire(frame, sensor_id, RealtimeNs(), msg);
+    const std::int64_t w0 = MonotonicNs();
+    Check(dds_write(writer, &msg), "publishing a frame");
+    const std::int64_t w1 = MonotonicNs();
+    if (stats.writes.size() < stats.writes.capacity()) {
+      stats.writes.push_back(WriteProbe::Between(n, w0, w1, before, ReadThreadTimes()));
+    }
+    ++stats.published;
+    if (truth_file.is_open() && !truth_line.empty()) {
+      // The ground truth of the frame as published (its index may differ after a loop).
+      truth_file << truth_line << '\n';
+      truth_file.flush();
+    }
+    health.RecordProcessing(static_cast<double>(MonotonicNs() - t1) * 1e-9);
+    health.Poll();
+  }
+  return stats;
+}
+
+struct Spread {
+  double p50 = 0, p99 = 0, max = 0;
+};
+Spread SpreadOf(const std::vector<WriteProbe>& writes, double WriteProbe::*field) {
+  std::vector<double> v;
+  v.reserve(writes.size());
+  for (const WriteProbe& w : writes) v.push_back(w.*field);
+  std::sort(v.begin(), v.end());
+  if (v.empty()) return {};
+  return {v[v.size() / 2], v[(v.size() * 99) / 100], v.back()};
+}
+
+// Why a frame was late, if it was: Cyclone's retransmit and throttle counters for the frame
+// writer, p50/p99/max of the dds_write wall time and of its parts, and the five slowest writes.
+// On stderr as text; with --stats also as one JSON object in that file (what etde-dds-bench
+// reads).
+void ReportStats(PublishStats& stats, const WriterStats& writer, const fs::path& stats_file) {
+  std::fprintf(stderr, "etde-camera: published %llu frames\n",
+               static_cast<unsigned long long>(stats.published));
+  std::fprintf(stderr, "etde-camera: frame writer: %s\n", FormatWriterStats(writer).c_str());
+  nlohmann::ordered_json j;
+  j["published"] = stats.published;
+  j["frame_writer"] = {{"available", writer.available},
+                       {"rexmit_bytes", writer.rexmit_bytes},
+                       {"throttle_count", writer.throttle_count},
+                       {"time_throttle_ms", static_cast<double>(writer.time_throttle_ns) * 1e-6}};
+  j["dds_write_n"] = stats.writes.size();
+  struct Part {
+    const char* key;   // in the JSON
+    const char* text;  // on stderr
+    double WriteProbe::*field;
   };
-  std::fprintf(stderr, "etde-camera: dds_write ms: %s n=%zu\n",
-               pct([](const WriteProbe& w) { return w.wall_ms; }).c_str(), writes.size());
-  std::fprintf(stderr, "etde-camera: dds_write on-CPU ms: %s\n",
-               pct([](const WriteProbe& w) { return w.cpu_ms; }).c_str());
-  std::fprintf(stderr, "etde-camera: dds_write waiting-for-CPU ms: %s\n",
-               pct([](const WriteProbe& w) { return w.wait_ms; }).c_str());
+  constexpr Part kParts[] = {
+      {"dds_write_ms", "dds_write ms", &WriteProbe::wall_ms},
+      {"dds_write_on_cpu_ms", "dds_write on-CPU ms", &WriteProbe::cpu_ms},
+      {"dds_write_waiting_ms", "dds_write waiting-for-CPU ms", &WriteProbe::wait_ms}};
+  for (const Part& part : kParts) {
+    const Spread s = SpreadOf(stats.writes, part.field);
+    j[part.key] = {{"p50", s.p50}, {"p99", s.p99}, {"max", s.max}};
+    if (!stats.writes.empty()) {
+      std::fprintf(stderr, "etde-camera: %s: p50=%.3f p99=%.3f max=%.3f n=%zu\n", part.text, s.p50,
+                   s.p99, s.max, stats.writes.size());
+    }
+  }
+  std::vector<WriteProbe>& writes = stats.writes;
   std::sort(writes.begin(), writes.end(),
             [](const WriteProbe& a, const WriteProbe& b) { return a.wall_ms > b.wall_ms; });
+  j["slowest_writes"] = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < std::min<std::size_t>(5, writes.size()); ++i) {
     const WriteProbe& w = writes[i];
+    const double blocked = w.wall_ms - w.cpu_ms - w.wait_ms;
     std::fprintf(stderr,
                  "etde-camera: slow dds_write #%llu: %.2f ms = on-CPU %.2f + waiting %.2f + "
                  "blocked %.2f (switches voluntary %ld involuntary %ld, page faults %ld)\n",
-                 static_cast<unsigned long long>(w.n), w.wall_ms, w.cpu_ms, w.wait_ms,
-                 w.wall_ms - w.cpu_ms - w.wait_ms, w.voluntary, w.involuntary, w.faults);
+                 static_cast<unsigned long long>(w.n), w.wall_ms, w.cpu_ms, w.wait_ms, blocked,
+                 w.voluntary, w.involuntary, w.faults);
+    j["slowest_writes"].push_back({{"frame", w.n},
+                                   {"wall_ms", w.wall_ms},
+                                   {"on_cpu_ms", w.cpu_ms},
+                                   {"waiting_ms", w.wait_ms},
+                                   {"blocked_ms", blocked},
+                                   {"voluntary_switches", w.voluntary},
+                                   {"involuntary_switches", w.involuntary},
+                                   {"page_faults", w.faults}});
   }
+  if (stats_file.empty()) return;
+  std::ofstream out(stats_file);
+  out << j.dump() << '\n';
+  if (!out) throw etde::io::IoError(stats_file.string() + ": cannot write the statistics");
 }
 
 int RunCamera(const CommonOptions& common, const CameraOptions& o) {
@@ -216,24 +361,7 @@ int RunCamera(const CommonOptions& common, const CameraOptions& o) {
   }
   const std::string sensor_id =
       o.sensor_id.empty() ? (o.scenario.empty() ? "recording" : "sim") : o.sensor_id;
-
-  // Preloaded frames are rendered or read once and then published from memory, cyclically.
-  std::vector<etde::Frame> cache;
-  std::vector<std::string> cache_truth;
-  if (o.preload > 0) {
-    const std::uint64_t n = std::min<std::uint64_t>(o.preload, source->size());
-    cache.resize(n);
-    cache_truth.resize(n);
-    for (std::uint64_t i = 0; i < n && !StopRequested(); ++i) {
-      source->Get(i, i, cache[i], cache_truth[i]);
-      std::fprintf(stderr, "\retde-camera: preloading %llu/%llu",
-                   static_cast<unsigned long long>(i + 1), static_cast<unsigned long long>(n));
-    }
-    std::fprintf(stderr, "\n");
-  }
-  const std::uint64_t run_frames = o.preload > 0 ? cache.size() : source->size();
-  const bool cyclic = o.loop || o.preload > 0;
-  const std::uint64_t total = o.count > 0 ? o.count : (cyclic ? UINT64_MAX : run_frames);
+  FrameFeed feed(*source, o);
   InstallStopHandlers();
 
   // The frame path's buffers (serialised samples kept until acknowledged, keep-last 2) come
@@ -255,67 +383,11 @@ int RunCamera(const CommonOptions& common, const CameraOptions& o) {
   std::fprintf(stderr, "etde-camera: publishing %s frames at %.2f Hz (domain %d)\n",
                o.scenario.empty() ? o.recording.c_str() : o.scenario.c_str(), rate,
                common.Domain());
-
-  etde::Frame live;
-  std::string truth_line;
-  etde_msg_PointCloudFrame msg{};
-  const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
-  const std::int64_t start_ns = MonotonicNs();
-  std::uint64_t published = 0;
-  // How long each dds_write took and where that time went (exit summary).
-  std::vector<WriteProbe> writes;
-  writes.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(total, 1u << 20)));
-  for (std::uint64_t n = 0; n < total && !StopRequested(); ++n) {
-    const std::uint64_t i = n % run_frames;
-    const std::int64_t due = start_ns + static_cast<std::int64_t>(n) * period_ns;
-    const std::int64_t t0 = MonotonicNs();
-    if (t0 < due) SleepUntilMonotonicNs(due);
-    if (StopRequested()) break;
-    const std::int64_t t1 = MonotonicNs();
-    if (t1 - due > period_ns)
-      health.ReportProblem("source slower than " + std::to_string(rate) + " Hz");
-    etde::Frame* frame = &live;
-    if (o.preload > 0) {
-      frame = &cache[i];
-      // Cycled frames repeat their first pass's truth: written for the first pass only.
-      truth_line = n < cache.size() ? cache_truth[i] : std::string();
-      frame->meta.stamp_ns = RealtimeNs();
-      frame->meta.has_stamp = true;
-    } else {
-      source->Get(i, n, live, truth_line);
-    }
-    // Frame indices keep increasing across loops of the simulator; a recording's own indices
-    // restart on a loop (ETDE resets its warm start on a backward jump).
-    if (!o.scenario.empty() || o.preload > 0) frame->meta.index = n;
-    // publish_ns is taken right before dds_write: camera->X latencies include serialisation,
-    // any WHC throttling and the hand-over to the network, but not the render/copy above.
-    const ThreadTimes before = ReadThreadTimes();
-    FrameToWire(*frame, sensor_id, RealtimeNs(), msg);
-    const std::int64_t w0 = MonotonicNs();
-    Check(dds_write(writer, &msg), "publishing a frame");
-    const std::int64_t w1 = MonotonicNs();
-    if (writes.size() < writes.capacity()) {
-      writes.push_back(WriteProbe::Between(n, w0, w1, before, ReadThreadTimes()));
-    }
-    ++published;
-    if (truth_file.is_open() && !truth_line.empty()) {
-      // The ground truth of the frame as published (its index may differ after a loop).
-      truth_file << truth_line << '\n';
-      truth_file.flush();
-    }
-    health.RecordProcessing(static_cast<double>(MonotonicNs() - t1) * 1e-9);
-    health.Poll();
-  }
+  PublishStats stats = PublishLoop(feed, writer, health, rate, sensor_id, truth_file);
   // Let reliable readers take the last frames before the writer goes away.
   dds_sleepfor(DDS_MSECS(200));
   health.PublishStopping();
-  std::fprintf(stderr, "etde-camera: published %llu frames\n",
-               static_cast<unsigned long long>(published));
-  // Why a frame was late, if it was: Cyclone's retransmit and throttle counters for the frame
-  // writer, and how long dds_write took (etde-dds-bench parses these two lines).
-  std::fprintf(stderr, "etde-camera: frame writer: %s\n",
-               FormatWriterStats(ReadWriterStats(writer)).c_str());
-  SummarizeWrites(writes);
+  ReportStats(stats, ReadWriterStats(writer), o.stats);
   return 0;
 }
 
@@ -351,7 +423,10 @@ int main(int argc, char** argv) {
   app.add_option("--wait-readers", o.wait_readers,
                  "wait for N frame readers before publishing (default 1; 0: do not wait)");
   app.add_option("--wait-timeout", o.wait_timeout_s, "seconds to wait for them (default 30)");
-  if (const int rc = ParseCommandLine(app, argc, argv); rc >= 0) return rc;
+  app.add_option("--stats", o.stats,
+                 "at exit, write the frame writer's statistics and the dds_write times as one "
+                 "JSON object to FILE (etde-dds-bench reads it)");
+  if (const auto rc = etde::io::ParseCommandLine(app, argc, argv)) return *rc;
   if (o.scenario.empty() && o.recording.empty() && !common.print_qos) {
     std::fprintf(stderr, "etde-camera: error: give --scenario FILE or --recording DIR (--help)\n");
     return etde::io::kExitUsageError;

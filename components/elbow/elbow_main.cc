@@ -4,6 +4,7 @@
 
 #include "etde/dds/estimator_process.h"
 #include "etde/elbow_estimator.h"
+#include "etde/io/cli.h"
 #include "etde/io/errors.h"
 
 namespace {
@@ -30,7 +31,7 @@ int main(int argc, char** argv) {
       "Reads etde/work/elbow, publishes etde/estimate/elbow and etde/health."};
   etde::dds::CommonOptions options;
   etde::dds::AddCommonOptions(app, options);
-  if (const int rc = etde::dds::ParseCommandLine(app, argc, argv); rc >= 0) return rc;
+  if (const auto rc = etde::io::ParseCommandLine(app, argc, argv)) return *rc;
   return etde::io::RunReportingErrors(
       "etde-elbow", [&] { return etde::dds::RunEstimatorProcess<ElbowPath>(options); });
 }

@@ -29,6 +29,7 @@
 #include "etde/dds/qos.h"
 #include "etde/dds/reader_waitset.h"
 #include "etde/dds/signals.h"
+#include "etde/io/cli.h"
 #include "etde/io/errors.h"
 #include "etde/offline/report_json.h"
 #include "etde/params.h"
@@ -581,6 +582,6 @@ int main(int argc, char** argv) {
   app.add_option("--until-frames", o.until_frames, "stop after N reports");
   app.add_option("--duration", o.duration_s, "stop after S seconds");
   app.add_option("--idle-exit", o.idle_exit_s, "stop S seconds after the last report");
-  if (const int rc = ParseCommandLine(app, argc, argv); rc >= 0) return rc;
+  if (const auto rc = etde::io::ParseCommandLine(app, argc, argv)) return *rc;
   return etde::io::RunReportingErrors("etde-monitor", [&] { return RunMonitor(common, o); });
 }

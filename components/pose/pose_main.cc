@@ -20,6 +20,7 @@
 #include "etde/dds/signals.h"
 #include "etde/feature_aware_pose.h"
 #include "etde/feature_tracker.h"
+#include "etde/io/cli.h"
 #include "etde/io/errors.h"
 #include "etde/partition.h"
 #include "etde/preview_sampler.h"
@@ -97,10 +98,9 @@ int RunPose(const CommonOptions& options) {
   const dds_entity_t elbow_reader = participant.CreateReader(Topic::kElbowEstimate);
   const dds_entity_t tee_reader = participant.CreateReader(Topic::kTeeEstimate);
   const Writers writers{
-      participant.CreateWriter(Topic::kPose), participant.CreateWriter(Topic::kElbowWork),
+      participant.CreateWriter(Topic::kPose),    participant.CreateWriter(Topic::kElbowWork),
       participant.CreateWriter(Topic::kTeeWork), participant.CreateWriter(Topic::kReport),
-      participant.CreateWriter(Topic::kFeature),
-      participant.CreateWriter(Topic::kPreview)};
+      participant.CreateWriter(Topic::kFeature), participant.CreateWriter(Topic::kPreview)};
   HealthReporter health(participant, "pose");
   health.Watch(frame_reader, true, "frames");
   health.Watch(elbow_reader, true, "EDE estimates");
@@ -220,6 +220,6 @@ int main(int argc, char** argv) {
       "for the surface) and etde/health."};
   CommonOptions options;
   AddCommonOptions(app, options);
-  if (const int rc = ParseCommandLine(app, argc, argv); rc >= 0) return rc;
+  if (const auto rc = etde::io::ParseCommandLine(app, argc, argv)) return *rc;
   return etde::io::RunReportingErrors("etde-pose", [&] { return RunPose(options); });
 }

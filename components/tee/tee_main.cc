@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "etde/dds/estimator_process.h"
+#include "etde/io/cli.h"
 #include "etde/io/errors.h"
 #include "etde/tee_estimator.h"
 
@@ -30,7 +31,7 @@ int main(int argc, char** argv) {
       "Reads etde/work/tee, publishes etde/estimate/tee and etde/health."};
   etde::dds::CommonOptions options;
   etde::dds::AddCommonOptions(app, options);
-  if (const int rc = etde::dds::ParseCommandLine(app, argc, argv); rc >= 0) return rc;
+  if (const auto rc = etde::io::ParseCommandLine(app, argc, argv)) return *rc;
   return etde::io::RunReportingErrors(
       "etde-tee", [&] { return etde::dds::RunEstimatorProcess<TeePath>(options); });
 }

@@ -27,6 +27,7 @@
 #include "etde/dds/scheduling.h"
 #include "etde/dds/signals.h"
 #include "etde/dds/writer_stats.h"
+#include "etde/io/cli.h"
 #include "etde/io/errors.h"
 #include "etde_msgs.h"
 
@@ -176,6 +177,6 @@ int main(int argc, char** argv) {
   app.add_option("--sched", o.sched,
                  "its own scheduling: none | nice:N | fifo:PRIO | rr:PRIO (default nice:10, below "
                  "the frame path's SCHED_FIFO: the relay never takes a CPU from it)");
-  if (const int rc = ParseCommandLine(app, argc, argv); rc >= 0) return rc;
+  if (const auto rc = etde::io::ParseCommandLine(app, argc, argv)) return *rc;
   return etde::io::RunReportingErrors("etde-tether", [&] { return RunTether(common, o); });
 }

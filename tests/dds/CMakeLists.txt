@@ -11,7 +11,7 @@ endif()
 
 add_library(etde_dds_test_harness STATIC harness.cc)
 target_include_directories(etde_dds_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(etde_dds_test_harness PUBLIC etde_dds PRIVATE etde_warnings)
+target_link_libraries(etde_dds_test_harness PUBLIC etde_dds PRIVATE etde_process etde_warnings)
 target_compile_definitions(etde_dds_test_harness PRIVATE
   ETDE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   ETDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,9 +1,6 @@
 #include "harness.h"
 
-#include <fcntl.h>
-#include <sched.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -15,6 +12,8 @@
 #include <thread>
 
 #include "etde/dds/scheduling.h"
+#include "etde/process/child_process.h"
+#include "etde/process/run_command.h"
 
 namespace etde::dds::test {
 
@@ -36,56 +35,19 @@ pid_t ProcessGroup::StartCommand(const std::vector<std::string>& argv, const std
 }
 
 pid_t ProcessGroup::StartArgv(const std::string& netns, const std::vector<std::string>& env,
-                              const std::vector<std::string>& argv_in, const std::string& log) {
-  std::vector<std::string> argv_s = argv_in;
-  const std::string path = argv_s.at(0);
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  // The child's environment, built before the fork (no allocation after it).
-  std::vector<std::string> env_s = env;
-  for (char** e = environ; *e != nullptr; ++e) {
-    const std::string kv(*e);
-    const std::string key = kv.substr(0, kv.find('=') + 1);
-    bool overridden = false;
-    for (const auto& o : env) overridden = overridden || o.rfind(key, 0) == 0;
-    if (!overridden) env_s.push_back(kv);
-  }
-  std::vector<char*> envp;
-  for (auto& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  const int ns_fd = netns.empty() ? -1 : open(("/run/netns/" + netns).c_str(), O_RDONLY);
-  if (!netns.empty() && ns_fd < 0) {
-    std::perror(("/run/netns/" + netns).c_str());
-    return -1;
-  }
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setpgid(0, 0);  // own group: a kill reaches everything it may have started
-    if (ns_fd >= 0 && setns(ns_fd, CLONE_NEWNET) != 0) {
-      std::perror("setns");
-      _exit(127);
-    }
-    // As deployed (deploy/etde@.service): real-time scheduling, so the timing the fault test
-    // checks (loss within one deadline, complete again within 1 s) holds on a busy machine.
-    // Without the privilege the components run as ordinary processes. (No allocation here:
-    // this process has DDS threads.)
-    ApplySchedulingErrno(kRealtimePath);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, STDOUT_FILENO);
-      dup2(fd, STDERR_FILENO);
-      close(fd);
-    }
-    execve(path.c_str(), argv.data(), envp.data());
-    std::perror(path.c_str());
-    _exit(127);
-  }
-  if (ns_fd >= 0) close(ns_fd);
-  if (pid > 0) {
-    setpgid(pid, pid);  // also here, so the group exists before we might signal it
-    children_[pid] = true;
-  }
+                              const std::vector<std::string>& argv, const std::string& log) {
+  process::SpawnOptions options;
+  options.argv = argv;
+  options.log = log;
+  options.env = env;
+  options.netns = netns;
+  // As deployed (deploy/etde@.service): real-time scheduling, so the timing the fault test
+  // checks (loss within one deadline, complete again within 1 s) holds on a busy machine.
+  // Without the privilege the components run as ordinary processes. (No allocation: this
+  // process has DDS threads.)
+  options.in_child = [] { ApplySchedulingErrno(kRealtimePath); };
+  const pid_t pid = process::Spawn(options);
+  if (pid > 0) children_[pid] = true;
   return pid;
 }
 
@@ -94,43 +56,26 @@ void ProcessGroup::Kill(pid_t pid, int sig) {
 }
 
 int ProcessGroup::Wait(pid_t pid, double timeout_s) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (true) {
-    int status = 0;
-    const pid_t r = waitpid(pid, &status, WNOHANG);
-    if (r == pid) {
-      children_[pid] = false;
-      if (WIFEXITED(status)) return WEXITSTATUS(status);
-      if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-      return -1;
-    }
-    if (r < 0) return -1;
-    if (std::chrono::steady_clock::now() >= until) return -1;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  const int code = process::WaitExit(pid, timeout_s);
+  if (code == process::kStillRunning) return -1;
+  children_[pid] = false;
+  return code == process::kNotAChild ? -1 : code;
 }
 
 bool ProcessGroup::Running(pid_t pid) {
   if (!children_.count(pid) || !children_[pid]) return false;
-  int status = 0;
-  const pid_t r = waitpid(pid, &status, WNOHANG);
-  if (r == pid) {
-    children_[pid] = false;
-    return false;
-  }
-  return r == 0;
+  if (process::WaitExit(pid, 0.0) == process::kStillRunning) return true;
+  children_[pid] = false;
+  return false;
 }
 
 void ProcessGroup::StopAll() {
-  for (auto& [pid, live] : children_) {
-    if (live) ::kill(-pid, SIGTERM);
+  std::vector<pid_t> live;
+  for (auto& [pid, running] : children_) {
+    if (running) live.push_back(pid);
+    running = false;
   }
-  for (auto& [pid, live] : children_) {
-    if (live && Wait(pid, 3.0) == -1) {
-      ::kill(-pid, SIGKILL);
-      Wait(pid, 3.0);
-    }
-  }
+  process::StopGroups(live);
 }
 
 TestDomain::TestDomain(const std::string& test_name) {
@@ -145,24 +90,9 @@ TestDomain::TestDomain(const std::string& test_name) {
 
 std::vector<std::string> RunAndCapture(const std::string& command, const std::string& log,
                                        int* exit_code) {
-  std::vector<std::string> lines;
-  FILE* p = popen((command + " 2>" + log).c_str(), "r");
-  if (p == nullptr) {
-    *exit_code = -1;
-    return lines;
-  }
-  char buf[1 << 16];
-  std::string line;
-  while (std::fgets(buf, sizeof buf, p) != nullptr) {
-    line += buf;
-    if (!line.empty() && line.back() == '\n') {
-      line.pop_back();
-      lines.push_back(line);
-      line.clear();
-    }
-  }
-  *exit_code = pclose(p);
-  return lines;
+  const process::CommandResult r = process::RunCommand(command + " 2>" + log);
+  *exit_code = r.exit_code;
+  return process::Lines(r.out);
 }
 
 OfflineReference MakeOfflineReference(const std::string& dir, const std::string& sim_args) {
@@ -175,8 +105,7 @@ OfflineReference MakeOfflineReference(const std::string& dir, const std::string&
     return ref;
   }
   int rc = 0;
-  ref.lines =
-      RunAndCapture(BinDir() + "/etde-offline " + ref.recording, dir + "/offline.log", &rc);
+  ref.lines = RunAndCapture(BinDir() + "/etde-offline " + ref.recording, dir + "/offline.log", &rc);
   if (rc != 0) ref.error = "etde-offline failed, see " + dir + "/offline.log";
   for (const std::string& line : ref.lines) {
     nlohmann::ordered_json j = nlohmann::ordered_json::parse(line, nullptr, false);

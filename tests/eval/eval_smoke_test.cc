@@ -14,6 +14,7 @@
 #include "etde/eval/suite.h"
 #include "etde/eval/summary.h"
 #include "etde/io/config.h"
+#include "etde/process/run_command.h"
 #include "etde/sim/scenario.h"
 #include "etde/sim/simulator.h"
 
@@ -61,22 +62,10 @@ TEST(EvalSmoke, RecordsFollowTheSimulatorsStationsAndTruth) {
   EXPECT_EQ(result.times.total.count, run.frames.size());
 }
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-};
+using Result = etde::process::CommandResult;
 
 Result RunEval(const std::string& args) {
-  const std::string command = std::string(ETDE_EVAL_EXE) + " " + args + " 2>/dev/null";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return etde::process::RunCommand(std::string(ETDE_EVAL_EXE) + " " + args + " 2>/dev/null");
 }
 
 TEST(EvalCli, JsonPlotsAndExitCodes) {

@@ -17,6 +17,7 @@
 
 #include "etde/inspect/summary.h"
 #include "etde/io/recording.h"
+#include "etde/process/run_command.h"
 
 namespace etde::inspect {
 namespace {
@@ -178,14 +179,9 @@ std::string Quoted(const fs::path& path) {
 
 // Runs etde-inspect and returns its stdout and exit code.
 std::pair<std::string, int> RunInspect(const std::string& args) {
-  const std::string command = std::string(ETDE_INSPECT_EXE) + " " + args + " 2>/dev/null";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return {"", -1};
-  std::string out;
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  return {out, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+  const etde::process::CommandResult r =
+      etde::process::RunCommand(std::string(ETDE_INSPECT_EXE) + " " + args + " 2>/dev/null");
+  return {r.out, r.exit_code};
 }
 
 TEST_F(InspectTest, ExecutablePrintsTheSameNumbersAsJson) {

@@ -31,6 +31,7 @@
 #include "etde/dds/options.h"
 #include "etde/dds/qos.h"
 #include "etde/dds/signals.h"
+#include "etde/io/cli.h"
 #include "etde/io/errors.h"
 #include "etde/io/recording.h"
 #include "etde/offline/report_json.h"
@@ -344,7 +345,7 @@ int main(int argc, char** argv) {
   pub->add_option("--wait-timeout", o.wait_timeout_s, "seconds to wait for them (default 30)");
   pub->add_option("--hold", o.hold_s, "seconds to keep the writer after the last frame");
 
-  if (const int rc = etde::dds::ParseCommandLine(app, argc, argv); rc >= 0) return rc;
+  if (const auto rc = etde::io::ParseCommandLine(app, argc, argv)) return *rc;
   setenv("SKIP_DEFAULT_XML_FILE", "1", 1);  // only --profile, never a stray file in the cwd
   return etde::io::RunReportingErrors("etde-fastdds", [&] {
     if (common.print_qos) {

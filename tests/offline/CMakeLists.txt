@@ -2,7 +2,7 @@ etde_add_test(test_offline_report_json SOURCES report_json_test.cc LIBS etde_rep
               LABELS offline)
 
 etde_add_test(test_offline_cli SOURCES offline_cli_test.cc
-              LIBS etde_report_json etde_io etde_sim etde_core nlohmann_json::nlohmann_json
+              LIBS etde_report_json etde_io etde_sim etde_core etde_process nlohmann_json::nlohmann_json
               LABELS offline)
 # The test runs etde-offline through the shell: on a cross build (its tests under qemu-user,
 # which cannot exec a target binary by itself) through the same emulator.

@@ -18,6 +18,7 @@
 #include "etde/io/recording.h"
 #include "etde/offline/report_json.h"
 #include "etde/pipeline.h"
+#include "etde/process/run_command.h"
 #include "etde/sim/scenario.h"
 #include "etde/sim/simulator.h"
 
@@ -35,14 +36,10 @@ Result RunOffline(const std::string& args, const fs::path& scratch) {
   const fs::path err_file = scratch / "stderr.txt";
   const std::string command =
       std::string(ETDE_OFFLINE_EXE) + " " + args + " 2>" + err_file.string();
+  const etde::process::CommandResult run = etde::process::RunCommand(command);
   Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.exit_code = run.exit_code;
+  r.out = run.out;
   std::ifstream err(err_file);
   std::stringstream ss;
   ss << err.rdbuf();
@@ -50,12 +47,7 @@ Result RunOffline(const std::string& args, const fs::path& scratch) {
   return r;
 }
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
+using etde::process::Lines;
 
 class OfflineCli : public ::testing::Test {
  protected:

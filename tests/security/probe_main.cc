@@ -20,6 +20,7 @@
 #include "etde/dds/participant.h"
 #include "etde/dds/qos.h"
 #include "etde/dds/reader_waitset.h"
+#include "etde/io/cli.h"
 #include "etde/io/errors.h"
 #include "etde_msgs.h"
 
@@ -150,7 +151,7 @@ int main(int argc, char** argv) {
   app.add_option("--listen", listen_s, "seconds to listen (default 3)");
   app.add_option("--try-write", writes, "etde topics to create a writer on, e.g. etde/report");
   app.add_option("--read", reads, "etde topics to read, e.g. etde/report etde/health");
-  if (const int rc = ParseCommandLine(app, argc, argv); rc >= 0) return rc;
+  if (const auto rc = etde::io::ParseCommandLine(app, argc, argv)) return *rc;
   return etde::io::RunReportingErrors("etde-security-probe",
                                       [&] { return RunProbe(common, listen_s, writes, reads); });
 }

@@ -4,7 +4,7 @@
 //      reports, CPU and page faults per component from /proc/<pid>/stat, the machine's load
 //      average and CPU use meanwhile; where each frame's time went (pose and estimates received
 //      here, per-frame CSV in the logs), and the camera frame writer's Cyclone statistics
-//      (retransmitted bytes, WHC throttling) and dds_write times from etde-camera's exit lines;
+//      (retransmitted bytes, WHC throttling) and dds_write times from etde-camera's --stats file;
 //   2. the raw frame hop: a 4,915,200-byte etde::msg::PointCloudFrame ping-ponged between two
 //      processes, against `ddsperf ping/pong` with the same payload size, the same Cyclone
 //      profile, rate and scheduling, in the same run, both summarised with ddsperf's own
@@ -27,6 +27,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -42,7 +43,10 @@
 #include "etde/dds/reader_waitset.h"
 #include "etde/dds/scheduling.h"
 #include "etde/dds/signals.h"
+#include "etde/io/cli.h"
 #include "etde/io/errors.h"
+#include "etde/process/child_process.h"
+#include "etde/process/run_command.h"
 
 namespace {
 
@@ -59,51 +63,29 @@ struct Child {
   std::string name;
 };
 
-// Starts `exe` in its own process group, stdout and stderr to `log`, with our environment plus
-// `extra_env` ("NAME=VALUE"). It inherits our scheduling policy.
+// Starts `exe` in its own process group (etde::process::Spawn), stdout and stderr to `log`,
+// with our environment plus `extra_env` ("NAME=VALUE"). It inherits our scheduling policy.
 Child Spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log,
             const std::vector<std::string>& extra_env = {}) {
-  std::vector<std::string> argv_s = {exe};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_s = extra_env;
-  for (char** e = environ; *e != nullptr; ++e) env_s.emplace_back(*e);
-  std::vector<char*> envp;
-  for (auto& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setpgid(0, 0);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-      close(fd);
-    }
-    execve(exe.c_str(), argv.data(), envp.data());
-    _exit(127);
-  }
-  setpgid(pid, pid);
-  return {pid, exe.substr(exe.rfind('/') + 1)};
+  etde::process::SpawnOptions options;
+  options.argv = {exe};
+  options.argv.insert(options.argv.end(), args.begin(), args.end());
+  options.log = log;
+  options.env = extra_env;
+  return {etde::process::Spawn(options), exe.substr(exe.rfind('/') + 1)};
 }
 
+bool StillRunning(const Child& c) {
+  return etde::process::WaitExit(c.pid, 0.0) == etde::process::kStillRunning;
+}
+
+// SIGTERM to every child's group, SIGKILL after 5 s.
 void Stop(std::vector<Child>& children) {
-  for (auto& c : children) kill(-c.pid, SIGTERM);
-  for (auto& c : children) {
-    for (int i = 0; i < 50; ++i) {
-      if (waitpid(c.pid, nullptr, WNOHANG) == c.pid) {
-        c.pid = -1;
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    if (c.pid > 0) {
-      kill(-c.pid, SIGKILL);
-      waitpid(c.pid, nullptr, 0);
-    }
+  std::vector<pid_t> pids;
+  for (const Child& c : children) {
+    if (c.pid > 0) pids.push_back(c.pid);
   }
+  etde::process::StopGroups(pids, 5.0);
   children.clear();
 }
 
@@ -204,19 +186,38 @@ struct PipelineResult {
   std::size_t tail = 0, tail_in_frame_hop = 0, tail_in_work = 0, tail_in_report = 0;
   std::map<std::string, double> cpu_percent, faults_per_frame;
   std::string load;
-  std::string camera_writer, camera_write_ms;  // from etde-camera's exit summary
+  std::string camera_writer, camera_write_ms;  // from etde-camera's --stats file
 };
 
-// The value after "PREFIX" on the last line of `log` that has it ("" when none).
-std::string LastLogValue(const std::string& log, const std::string& prefix) {
-  std::ifstream in(log);
-  std::string line, value;
-  while (std::getline(in, line)) {
-    if (const auto at = line.find(prefix); at != std::string::npos) {
-      value = line.substr(at + prefix.size());
-    }
+// The frame writer's statistics and the dds_write times of a --stats object, as table cells.
+void FormatCameraStats(const nlohmann::json& j, PipelineResult& res) {
+  char text[160];
+  const nlohmann::json& w = j.at("frame_writer");
+  if (w.at("available").get<bool>()) {
+    std::snprintf(text, sizeof text, "rexmit_bytes=%llu throttle_count=%u time_throttle_ms=%.1f",
+                  w.at("rexmit_bytes").get<unsigned long long>(),
+                  w.at("throttle_count").get<unsigned>(), w.at("time_throttle_ms").get<double>());
+    res.camera_writer = text;
+  } else {
+    res.camera_writer = "statistics unavailable";
   }
-  return value;
+  const nlohmann::json& t = j.at("dds_write_ms");
+  std::snprintf(text, sizeof text, "p50=%.3f p99=%.3f max=%.3f n=%llu", t.at("p50").get<double>(),
+                t.at("p99").get<double>(), t.at("max").get<double>(),
+                j.at("dds_write_n").get<unsigned long long>());
+  res.camera_write_ms = text;
+}
+
+// The table cells of etde-camera's --stats file: the frame writer's Cyclone statistics and the
+// dds_write times ("" when the file is missing or unreadable: the camera did not finish).
+void ReadCameraStats(const std::string& path, PipelineResult& res) {
+  std::ifstream in(path);
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    FormatCameraStats(j, res);
+  } catch (const nlohmann::json::exception& e) {
+    std::fprintf(stderr, "etde-dds-bench: %s: %s\n", path.c_str(), e.what());
+  }
 }
 
 PipelineResult RunPipeline(int domain, double rate, std::uint64_t frames, double warmup_s,
@@ -245,7 +246,8 @@ PipelineResult RunPipeline(int domain, double rate, std::uint64_t frames, double
                                              "--from",     "4.6",
                                              "--preload",  "64",
                                              "--rate",     std::to_string(rate),
-                                             "--count",    std::to_string(frames)};
+                                             "--count",    std::to_string(frames),
+                                             "--stats",    logs + "/etde-camera-stats.json"};
   cam.insert(cam.end(), cam_args.begin(), cam_args.end());
   children.push_back(Spawn(g_bin_dir + "/etde-camera", cam, logs + "/etde-camera.log"));
 
@@ -316,8 +318,7 @@ PipelineResult RunPipeline(int domain, double rate, std::uint64_t frames, double
   dds_sample_free(&msg, &etde_msg_FrameReport_desc, DDS_FREE_CONTENTS);
   Stop(children);
   res.reports = seen.size();
-  res.camera_writer = LastLogValue(logs + "/etde-camera.log", "etde-camera: frame writer: ");
-  res.camera_write_ms = LastLogValue(logs + "/etde-camera.log", "etde-camera: dds_write ms: ");
+  ReadCameraStats(logs + "/etde-camera-stats.json", res);
 
   // Per-frame breakdown: a CSV for inspection, the statistics past the warm-up, and the tail
   // attribution.
@@ -549,8 +550,8 @@ HopStats RunDdsperf(int domain, double rate, int seconds, const std::string& log
                      {"-i", d, "-D", std::to_string(seconds), "ping",
                       std::to_string(static_cast<int>(rate)) + "Hz", "size", "4915200"},
                      logs + "/ddsperf-ping.log", env);
-  int status = 0;
-  while (waitpid(ping.pid, &status, WNOHANG) == 0) {
+  int ping_exit = etde::process::kStillRunning;
+  while ((ping_exit = etde::process::WaitExit(ping.pid, 0.0)) == etde::process::kStillRunning) {
     load.Sample();
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   }
@@ -582,8 +583,8 @@ HopStats RunDdsperf(int domain, double rate, int seconds, const std::string& log
   h.median_window_p99 = Median(p99s);
   h.mean = h.n > 0 ? sum / static_cast<double>(h.n) : 0;
   h.load = load.Describe();
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    std::fprintf(stderr, "etde-dds-bench: ddsperf ping failed (status %d; see its log)\n", status);
+  if (ping_exit != 0)
+    std::fprintf(stderr, "etde-dds-bench: ddsperf ping failed (exit %d; see its log)\n", ping_exit);
   return h;
 }
 
@@ -624,14 +625,7 @@ class BenchLab {
     const std::string cmd = std::string(ETDE_SOURCE_DIR) + "/deploy/netns-lab --prefix " + prefix_ +
                             " bytes pig-main " + iface + " 2>>" + logs_ + "/lab.log";
     std::uint64_t rx = 0, txb = 0;
-    if (FILE* p = popen(cmd.c_str(), "r")) {
-      unsigned long long a = 0, b = 0;
-      if (std::fscanf(p, "%llu %llu", &a, &b) == 2) {
-        rx = a;
-        txb = b;
-      }
-      pclose(p);
-    }
+    std::istringstream(etde::process::RunCommand(cmd).out) >> rx >> txb;
     return tx ? txb : rx;
   }
 
@@ -714,10 +708,9 @@ MultihostResult RunMultihost(int domain, double rate, std::uint64_t frames, doub
         {"--scenario", scenario, "--from", "4.6", "--preload", "64", "--rate", std::to_string(rate),
          "--count", std::to_string(frames), "--wait-readers", "1"});
   Child camera = children.back();
-  int status = 0;
   const double budget_s = static_cast<double>(frames) / rate + 120.0;
-  while (waitpid(camera.pid, &status, WNOHANG) == 0 &&
-         static_cast<double>(MonotonicNs() - t0) * 1e-9 < budget_s && !StopRequested()) {
+  while (StillRunning(camera) && static_cast<double>(MonotonicNs() - t0) * 1e-9 < budget_s &&
+         !StopRequested()) {
     load.Sample();
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   }
@@ -728,7 +721,7 @@ MultihostResult RunMultihost(int domain, double rate, std::uint64_t frames, doub
   for (auto& c : children) {
     if (c.pid == camera.pid) c.pid = -1;  // reaped above (or still running: stopped below)
   }
-  if (waitpid(camera.pid, &status, WNOHANG) == 0) children.push_back(camera);
+  if (StillRunning(camera)) children.push_back(camera);
   children.erase(
       std::remove_if(children.begin(), children.end(), [](const Child& c) { return c.pid < 0; }),
       children.end());
@@ -788,11 +781,7 @@ int main(int argc, char** argv) {
                  "--security none open sign encrypt. Makes a PKI per mode with "
                  "deploy/security/make-pki.sh in the logs directory")
       ->check(CLI::IsMember({"none", "open", "sign", "encrypt"}));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const auto rc = etde::io::ParseCommandLine(app, argc, argv)) return *rc;
   g_bin_dir = ETDE_BIN_DIR;
   return etde::io::RunReportingErrors("etde-dds-bench", [&]() -> int {
     if (pong) return RunPong(domain, pong_report ? HopPayload::kReport : HopPayload::kFrame);

@@ -1,41 +1,23 @@
 #include "etde/dds/loopback_config.h"
 
-#include <unistd.h>
-
-#include <fstream>
+#include <cstdlib>
 
 namespace etde::dds {
-namespace {
-
-long ReadRmemMax() {
-  std::ifstream in("/proc/sys/net/core/rmem_max");
-  long v = -1;
-  in >> v;
-  return in ? v : -1;
-}
-
-bool RaiseRmemMax() {
-  if (geteuid() != 0) return false;
-  std::ofstream out("/proc/sys/net/core/rmem_max");  // what `sysctl -w` writes
-  out << kRaisedRmemMax << '\n';
-  out.close();
-  return static_cast<bool>(out) && ReadRmemMax() >= kRequiredRmemMax;
-}
-
-}  // namespace
 
 LoopbackConfig ChooseLoopbackConfig(const std::string& deploy_dir) {
   LoopbackConfig c;
-  const long rmem = ReadRmemMax();
-  if (rmem >= kRequiredRmemMax || RaiseRmemMax()) {
+  // deploy/socket-buffers is the one check of net.core.rmem_max (raises it when root).
+  const std::string check = "'" + deploy_dir + "/socket-buffers' --quiet";
+  if (std::system(check.c_str()) == 0) {
     c.uri = "file://" + deploy_dir + "/cyclonedds-loopback.xml";
     c.full = true;
   } else {
     c.uri = "file://" + deploy_dir + "/cyclonedds-loopback-nomin.xml";
-    c.warning = "net.core.rmem_max is " + std::to_string(rmem) +
-                " bytes (< 32 MiB) and could not be raised (not root?): using "
-                "cyclonedds-loopback-nomin.xml; full frames at 30 Hz may stall in retransmits. "
-                "Fix: sudo sysctl -w net.core.rmem_max=67108864";
+    c.warning =
+        "net.core.rmem_max is below the 32 MiB receive buffer the loopback profile "
+        "demands and could not be raised (not root?): using "
+        "cyclonedds-loopback-nomin.xml; full frames at 30 Hz may stall in retransmits. "
+        "Fix: sudo sysctl -w net.core.rmem_max=67108864";
   }
   return c;
 }

@@ -28,17 +28,3 @@ int CommonOptions::Domain() const {
 }
 
 }  // namespace etde::dds
-
-namespace etde::dds {
-
-int ParseCommandLine(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
-  return -1;
-}
-
-}  // namespace etde::dds

@@ -16,6 +16,7 @@
 #include "etde/eval/suite.h"
 #include "etde/eval/summary.h"
 #include "etde/eval/tracked.h"
+#include "etde/io/cli.h"
 #include "etde/io/config.h"
 #include "etde/io/errors.h"
 
@@ -61,12 +62,7 @@ int Run(int argc, char** argv) {
   app.add_option("--frames-csv", frames_csv,
                  "Write every approach frame (truth, per-frame estimate, pose rms, matched track) "
                  "to this CSV file (the input of tools/eval/calibrate_tracker.py)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? etde::io::kExitOk : etde::io::kExitUsageError;
-  }
+  if (const auto code = etde::io::ParseCommandLine(app, argc, argv)) return *code;
 
   etde::eval::Suite suite = etde::eval::LoadSuite(etde::eval::ResolveSuitePath(suite_arg));
   if (!only.empty()) {

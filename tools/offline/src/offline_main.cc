@@ -14,6 +14,7 @@
 
 #include "etde/estimates.h"
 #include "etde/frame.h"
+#include "etde/io/cli.h"
 #include "etde/io/config.h"
 #include "etde/io/errors.h"
 #include "etde/io/recording.h"
@@ -72,12 +73,7 @@ int Run(int argc, char** argv) {
                  "Also write the surface preview the DDS etde-pose publishes on etde/preview "
                  "(at most 1 Hz of frame time, <= 3000 points of the ETDE band, camera frame) "
                  "to FILE, one JSON object per sample (docs/conventions.md \"Preview lines\")");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? etde::io::kExitOk : etde::io::kExitUsageError;
-  }
+  if (const auto code = etde::io::ParseCommandLine(app, argc, argv)) return *code;
 
   const etde::io::PointFrame point_frame = etde::io::ParsePointFrame(frame_name);
   const etde::Params params = config->Load();

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "etde/io/cli.h"
 #include "etde/io/config.h"
 #include "etde/io/errors.h"
 #include "etde/io/recording.h"
@@ -182,12 +183,7 @@ int main(int argc, char** argv) {
                  "the scenario's")
       ->check(CLI::ExistingFile);
   app.add_flag("-q,--quiet", quiet, "no progress output");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? etde::io::kExitOk : etde::io::kExitUsageError;
-  }
+  if (const auto code = etde::io::ParseCommandLine(app, argc, argv)) return *code;
   return etde::io::RunReportingErrors("etde-sim", [&] {
     try {
       return Run(scenario_file, out, sets, seed, rate, from, to, format, frame, preview,

@@ -1,7 +1,7 @@
 // Picks the Cyclone profile for a run on this machine (deploy/README.md): the loopback profile
 // demands a 32 MiB socket receive buffer (`min`), which the kernel grants only up to
-// net.core.rmem_max. When that is smaller, we try `sysctl -w net.core.rmem_max=67108864` (works
-// as root), else fall back to the profile without `min` and say why.
+// net.core.rmem_max. deploy/socket-buffers checks it and raises it when root; when it cannot,
+// the profile without `min` is used and the warning says why.
 #pragma once
 
 #include <string>
@@ -14,9 +14,7 @@ struct LoopbackConfig {
   std::string warning;  // non-empty when falling back
 };
 
-inline constexpr long kRequiredRmemMax = 32L << 20;  // the profile's SocketReceiveBufferSize min
-inline constexpr long kRaisedRmemMax = 64L << 20;    // what we raise net.core.rmem_max to
-
+// `deploy_dir`: the deploy/ folder (its profiles and socket-buffers).
 LoopbackConfig ChooseLoopbackConfig(const std::string& deploy_dir);
 
 }  // namespace etde::dds

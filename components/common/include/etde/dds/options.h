@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "etde/io/cli.h"  // ParseCommandLine, for every component's main
 #include "etde/io/config.h"
 #include "etde/params.h"
 
@@ -33,13 +34,5 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options);
 inline double FramePeriod(const Params& params) {
   return 1.0 / params.camera.rate_hz;
 }
-
-}  // namespace etde::dds
-
-namespace etde::dds {
-
-// Parses the command line; returns -1 to go on, else the exit code (0 after --help, 2 after a
-// usage error, with CLI11's message printed).
-int ParseCommandLine(CLI::App& app, int argc, char** argv);
 
 }  // namespace etde::dds

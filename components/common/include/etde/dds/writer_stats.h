@@ -23,8 +23,7 @@ struct WriterStats {
 
 WriterStats ReadWriterStats(dds_entity_t writer);
 
-// One line, "rexmit_bytes=N throttle_count=N time_throttle_ms=X", which
-// etde-dds-bench parses from the component logs.
+// One line for the component logs, "rexmit_bytes=N throttle_count=N time_throttle_ms=X".
 std::string FormatWriterStats(const WriterStats& stats);
 
 }  // namespace etde::dds

@@ -7,6 +7,7 @@
 #include "etde/elbow_plane.h"
 #include "etde/elbow_tangent.h"
 #include "etde/point_skip.h"
+#include "etde/scs_transform.h"
 
 namespace etde {
 
@@ -25,7 +26,7 @@ std::string_view ToString(BendState state) {
 }
 
 BendNavigator::BendNavigator(const Params& params) : params_(params), length_(params) {
-  cloud_.Reserve(
+  slab_.reserve(
       MakePointSkipPattern(params.point_skip, params.camera.width, params.camera.height).count());
 }
 
@@ -165,27 +166,38 @@ void BendNavigator::MeasureInside(const Frame& frame, const PipePose& carried) {
                          ? carried.WallRadius(theta_)
                          : params_.elbow.pipe_radius_m;
   const double slab = params_.elbow.plane_distance_m;
-  cloud_.Clear();
+  const Eigen::Vector3d t = carried.Translation();
+  // d = n_d · (R p + t), n_d = (0, −sin θ_E, cos θ_E): the distance off the elbow plane (the turn
+  // keeps it). Only the points within δ_dE of the plane take part, so d of every skipped point is
+  // computed first in float32 (a vectorised row, as in TransformToScs) with a margin, and the rest
+  // (in double, as the test needs) only for those that pass (a fifth of them inside a 90° bend).
+  const Eigen::Vector3d n_d(0.0, -st, ct);
+  const Eigen::Vector3d row = rot.transpose() * n_d;
+  const double offset = n_d.dot(t);
+  const float margin = 1e-3f;  // far above float32's error on |d| of a point within 10 m
+  const float lo = static_cast<float>(-slab - offset) - margin;
+  const float hi = static_cast<float>(slab - offset) + margin;
+  slab_.clear();
   double sum_tube = 0.0;
-  ForEachSkippedPoint(frame, params_.point_skip, [&](const PointXYZI& p) {
-    if (!p.valid()) return;
-    const Eigen::Vector3d a = rot * Eigen::Vector3d(p.x, p.y, p.z) + carried.Translation();
-    const double d = -a.y() * st + a.z() * ct;  // off the elbow plane (the turn keeps it)
-    if (std::abs(d) >= slab) return;            // δ_dE slab
-    const double xl = a.x();
-    const double ul = a.y() * ct + a.z() * st;
-    const double x = big_r * sphi + xl * cphi - ul * sphi;
-    const double u = big_r * (1.0 - cphi) + xl * sphi + ul * cphi;
-    if (cloud_.Push({static_cast<float>(x), static_cast<float>(u * ct - d * st),
-                     static_cast<float>(u * st + d * ct), p.intensity}))
-      sum_tube += std::sqrt(std::max(0.0, r_e * r_e - d * d));
-  });
-  if (cloud_.empty()) return;
-  ElbowTangent t;  // the torus as estimated: S_E at x = 0
-  t.radius = big_r;
-  t.start_x = 0.0;
-  t.tube_radius = sum_tube / static_cast<double>(cloud_.size());
-  const std::optional<double> length = length_.Estimate(cloud_, theta_, t);  // §4.3.4
+  ForEachPointInRowRange(
+      frame, params_.point_skip, row.cast<float>(), lo, hi, [&](const PointXYZI& p, float) {
+        const Eigen::Vector3d a = rot * Eigen::Vector3d(p.x, p.y, p.z) + t;
+        const double d = -a.y() * st + a.z() * ct;  // off the elbow plane (the turn keeps it)
+        if (std::abs(d) >= slab) return;            // δ_dE slab
+        const double xl = a.x();
+        const double ul = a.y() * ct + a.z() * st;
+        const double x = big_r * sphi + xl * cphi - ul * sphi;
+        const double u = big_r * (1.0 - cphi) + xl * sphi + ul * cphi;
+        if (slab_.size() == slab_.capacity()) return;  // cannot happen: one slot per skipped point
+        slab_.push_back({x, u});
+        sum_tube += std::sqrt(std::max(0.0, r_e * r_e - d * d));
+      });
+  if (slab_.empty()) return;
+  ElbowTangent torus;  // the torus as estimated: S_E at x = 0
+  torus.radius = big_r;
+  torus.start_x = 0.0;
+  torus.tube_radius = sum_tube / static_cast<double>(slab_.size());
+  const std::optional<double> length = length_.EstimateInPlane(slab_, torus);  // §4.3.4
   // The end lies ahead of the camera (a band's width of slack) and within half a turn.
   if (!length || !(*length > arc - params_.elbow.xband_width_m) ||
       !(*length < std::numbers::pi * big_r))

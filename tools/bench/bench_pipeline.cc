@@ -1,13 +1,16 @@
 // The whole per-frame RT-ETDE pipeline (pose + partition + detection + estimation, §4–§5) on
-// 640×480 frames, single thread, at N_p = 8 and N_p = 1 (targets: median ≤ 1 ms and ≤ 5 ms),
+// 640×480 frames, single thread, at N_p = 8 and N_p = 1 (targets: median ≤ 0.3 ms and ≤ 5 ms),
 // with per-stage times and a baseline measured in the same run (one read pass over the frame).
 // Frames: closed-form ray-cast scenes (tests/support/feature_clouds.h) — a straight pipe, two
-// elbows and two tees — seen from a rolled, tilted, off-axis camera, 5 mm range noise.
+// elbows and two tees — seen from a rolled, tilted, off-axis camera, 5 mm range noise — and a
+// run into a 90° elbow whose frames inside the bend BM_PipelineInsideBend processes (there the
+// pose is carried along the torus and the bend navigator measures l_E from inside).
 //
 //   bench_pipeline [--benchmark_filter=...]       Google Benchmark run (--help: its flags)
-//   bench_pipeline --callgrind_frames=N [--callgrind_point_skip=K]
+//   bench_pipeline --callgrind_frames=N [--callgrind_point_skip=K] [--callgrind_scene=S]
 //       processes N frames at N_p = K (default 8) with callgrind instrumentation on only
-//       around those frames; run it as
+//       around those frames, S = straight (default: BM_Pipeline's frames) or bend (the frames
+//       inside a bend of BM_PipelineInsideBend); run it as
 //         valgrind --tool=callgrind --instr-atstart=no bench_pipeline --callgrind_frames=50
 //       and divide the reported "Collected" Ir by N for instructions per frame.
 //   bench_pipeline --write_frames=DIR      writes the frames as a recording (PCD binary)
@@ -45,14 +48,20 @@ namespace {
 
 std::string g_frames_dir;  // --frames_dir: read the frames from this recording
 
-std::vector<Frame> RenderFrames() {
-  const Params params;
+// The benchmark's camera: rolled, tilted and off the axis.
+PipePose BenchPose() {
   PipePose pose = test::AxisPose(0.2421);
   pose.roll = DegToRad(30.0);
   pose.pitch = DegToRad(1.0);
   pose.yaw = DegToRad(-1.0);
   pose.dy = 0.01;
   pose.dz = -0.01;
+  return pose;
+}
+
+std::vector<Frame> RenderFrames() {
+  const Params params;
+  const PipePose pose = BenchPose();
   std::vector<test::TubeScene> scenes;
   test::ElbowGeometry straight;
   straight.start_x = 40.0;
@@ -105,6 +114,54 @@ Params WithSkip(int point_skip) {
   return p;
 }
 
+// A run into a 90° 1.5D elbow (θ_E = 30°) seen from the benchmark's rolled, tilted, off-axis
+// camera: approach frames from Δx_E = 1.9 m to 1.0 m (0.1 m per frame; the pipeline measures
+// S_E from them), then frames inside the bend at arcs 0.2, 0.3, 0.4, 0.5 m, the camera on the
+// centreline with the same attitude relative to the local tangent (the scene of what remains of
+// the bend, S_E at the camera). The odometer is the centreline arc (wheel path correction off):
+// S_E at odometer 6.0 m.
+struct BendRun {
+  std::vector<Frame> approach, inside;
+};
+
+Params BendRunParams(int point_skip) {
+  Params p = WithSkip(point_skip);
+  p.bend.wheel_path = false;  // the odometer below runs on the centreline
+  return p;
+}
+
+const BendRun& BendFrames() {
+  static const BendRun run = [] {
+    const Params params;
+    const PipePose pose = BenchPose();
+    test::ElbowGeometry g;
+    g.theta = DegToRad(30.0);
+    const double start = 6.0, angle = g.bend_angle;
+    BendRun out;
+    std::uint64_t index = 0;
+    auto render = [&](double odometer, std::uint64_t seed) {
+      Frame f;
+      test::RenderScene(test::MakeElbowScene(g), params.camera, pose, f, 0.005, seed);
+      f.meta.index = index++;
+      f.meta.odometer_m = odometer;
+      f.meta.gravity = pose.Rotation().transpose() * Eigen::Vector3d::UnitZ();
+      return f;
+    };
+    for (int k = 0; k < 10; ++k) {
+      g.start_x = 1.9 - 0.1 * k;
+      out.approach.push_back(render(start - g.start_x, 200 + k));
+    }
+    for (int k = 0; k < 4; ++k) {
+      const double arc = 0.2 + 0.1 * k;
+      g.start_x = 0.0;
+      g.bend_angle = angle - arc / g.bend_radius;
+      out.inside.push_back(render(start + arc, 300 + k));
+    }
+    return out;
+  }();
+  return run;
+}
+
 void BM_Pipeline(benchmark::State& state) {
   const std::vector<Frame>& frames = Frames();
   EtdePipeline pipeline(WithSkip(static_cast<int>(state.range(0))));
@@ -120,6 +177,36 @@ void BM_Pipeline(benchmark::State& state) {
   state.counters["tee_frac"] = double(tees) / double(k);
 }
 BENCHMARK(BM_Pipeline)
+    ->ArgName("Np")
+    ->Arg(8)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(7)
+    ->ReportAggregatesOnly(true);
+
+// The whole per-frame pipeline on frames inside a bend (BendFrames): the pose carried along the
+// torus instead of a fit, the navigator's §4.3.4 test from inside, partition, EDE, TDE, the
+// tracker. The four inside frames are processed in turn (frame indices keep increasing); the
+// navigator stays inside (the arc never reaches l_E − δ_xE).
+void BM_PipelineInsideBend(benchmark::State& state) {
+  const BendRun& run = BendFrames();
+  EtdePipeline pipeline(BendRunParams(static_cast<int>(state.range(0))));
+  for (const Frame& f : run.approach) pipeline.Process(f);
+  std::vector<Frame> inside = run.inside;
+  std::uint64_t index = run.approach.size();
+  std::size_t k = 0, in_bend = 0, known = 0;
+  for (auto _ : state) {
+    Frame& f = inside[k++ % inside.size()];
+    f.meta.index = index++;
+    const FrameReport& r = pipeline.Process(f);
+    in_bend += r.bend.state == BendState::kInside;
+    known += r.bend.length.has_value();
+    benchmark::DoNotOptimize(&r);
+  }
+  state.counters["inside_frac"] = double(in_bend) / double(k);
+  state.counters["length_known_frac"] = double(known) / double(k);
+}
+BENCHMARK(BM_PipelineInsideBend)
     ->ArgName("Np")
     ->Arg(8)
     ->Arg(1)
@@ -312,19 +399,36 @@ class MedianReporter : public benchmark::ConsoleReporter {
   std::map<std::string, double> medians;  // seconds
 };
 
-int RunForCallgrind(int frames_to_run, int point_skip) {
-  const std::vector<Frame>& frames = Frames();
-  EtdePipeline pipeline(WithSkip(point_skip));
-  for (const Frame& f : frames) pipeline.Process(f);
-  std::size_t elbows = 0;
+// Scene "straight": the five frames of BM_Pipeline (seen from straight pipe) in turn; "bend": the
+// inside frames of BM_PipelineInsideBend in turn, after its approach.
+int RunForCallgrind(int frames_to_run, int point_skip, const std::string& scene) {
+  const bool bend = scene == "bend";
+  std::vector<Frame> frames = bend ? BendFrames().inside : Frames();
+  EtdePipeline pipeline(bend ? BendRunParams(point_skip) : WithSkip(point_skip));
+  std::uint64_t index = 0;
+  if (bend) {
+    for (const Frame& f : BendFrames().approach) pipeline.Process(f);
+    index = BendFrames().approach.size();
+  }
+  auto process = [&](std::size_t k) -> const FrameReport& {
+    Frame& f = frames[k % frames.size()];
+    if (bend) f.meta.index = index++;
+    return pipeline.Process(f);
+  };
+  for (std::size_t k = 0; k < frames.size(); ++k) process(k);  // warm start, steady state
+  std::size_t elbows = 0, inside = 0;
   CALLGRIND_ZERO_STATS;
   CALLGRIND_START_INSTRUMENTATION;
-  for (int k = 0; k < frames_to_run; ++k)
-    elbows += pipeline.Process(frames[static_cast<std::size_t>(k) % frames.size()]).pipe_type ==
-              PipeType::kElbow;
+  for (int k = 0; k < frames_to_run; ++k) {
+    const FrameReport& r = process(static_cast<std::size_t>(k));
+    elbows += r.pipe_type == PipeType::kElbow;
+    inside += r.bend.state == BendState::kInside;
+  }
   CALLGRIND_STOP_INSTRUMENTATION;
-  std::printf("processed %d frames at N_p = %d (%zu elbow reports); divide callgrind's Ir by %d\n",
-              frames_to_run, point_skip, elbows, frames_to_run);
+  std::printf(
+      "processed %d %s frames at N_p = %d (%zu elbow reports, %zu inside a bend); divide "
+      "callgrind's Ir by %d\n",
+      frames_to_run, scene.c_str(), point_skip, elbows, inside, frames_to_run);
   return 0;
 }
 
@@ -333,7 +437,7 @@ int RunForCallgrind(int frames_to_run, int point_skip) {
 
 int main(int argc, char** argv) {
   int callgrind_frames = 0, callgrind_skip = 8;
-  std::string write_frames;
+  std::string write_frames, callgrind_scene = "straight";
   std::vector<char*> rest;
   for (int i = 0; i < argc; ++i) {
     if (std::strncmp(argv[i], "--frames_dir=", 13) == 0) {
@@ -352,11 +456,18 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "bench_pipeline: --callgrind_point_skip needs N_p >= 1\n");
         return 2;
       }
+    } else if (std::strncmp(argv[i], "--callgrind_scene=", 18) == 0) {
+      callgrind_scene = argv[i] + 18;
+      if (callgrind_scene != "straight" && callgrind_scene != "bend") {
+        std::fprintf(stderr, "bench_pipeline: --callgrind_scene is 'straight' or 'bend'\n");
+        return 2;
+      }
     } else {
       if (std::strcmp(argv[i], "--help") == 0)
         std::printf(
             "bench_pipeline: per-frame RT-ETDE pipeline benchmark.\n"
-            "  --callgrind_frames=N [--callgrind_point_skip=K]  run N frames for callgrind\n"
+            "  --callgrind_frames=N [--callgrind_point_skip=K] [--callgrind_scene=straight|bend]\n"
+            "    run N frames for callgrind (bend: frames inside a 90 deg elbow)\n"
             "    (valgrind --tool=callgrind --instr-atstart=no bench_pipeline ...)\n"
             "  --write_frames=DIR  write the benchmark's frames as a recording and exit\n"
             "  --frames_dir=DIR    read them from there instead of rendering them\n"
@@ -371,7 +482,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_pipeline: %s\n", e.what());
     return 1;
   }
-  if (callgrind_frames > 0) return etde::RunForCallgrind(callgrind_frames, callgrind_skip);
+  if (callgrind_frames > 0)
+    return etde::RunForCallgrind(callgrind_frames, callgrind_skip, callgrind_scene);
   int rest_argc = static_cast<int>(rest.size());
   benchmark::Initialize(&rest_argc, rest.data());
   if (benchmark::ReportUnrecognizedArguments(rest_argc, rest.data())) return 2;
@@ -382,15 +494,17 @@ int main(int argc, char** argv) {
     return it == reporter.medians.end() ? -1.0 : it->second;
   };
   const double baseline = find("BM_FrameReadBaseline/");
-  for (const char* np : {"8", "1"}) {
-    const double t = find(std::string("BM_Pipeline/Np:") + np);
-    if (t > 0.0)
-      std::printf(
-          "pipeline N_p = %s: median %.3f ms (target %s ms)%s\n", np, t * 1e3,
-          std::strcmp(np, "8") == 0 ? "1" : "5",
-          baseline > 0.0
-              ? (", " + std::to_string(t / baseline) + "x one read pass of the frame").c_str()
-              : "");
+  for (const char* name : {"BM_Pipeline", "BM_PipelineInsideBend"}) {
+    for (const char* np : {"8", "1"}) {
+      const double t = find(std::string(name) + "/Np:" + np);
+      if (t > 0.0)
+        std::printf(
+            "%s N_p = %s: median %.3f ms (target %s ms)%s\n", name, np, t * 1e3,
+            std::strcmp(np, "8") == 0 ? "0.3" : "5",
+            baseline > 0.0
+                ? (", " + std::to_string(t / baseline) + "x one read pass of the frame").c_str()
+                : "");
+    }
   }
   benchmark::Shutdown();
   return 0;

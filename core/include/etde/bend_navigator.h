@@ -38,13 +38,14 @@
 // roll comes from the last straight-pipe fit (whose roll gravity fixed).
 #pragma once
 
+#include <vector>
+
 #include "etde/bend_state.h"
 #include "etde/elbow_length.h"
 #include "etde/estimates.h"
 #include "etde/frame.h"
 #include "etde/params.h"
 #include "etde/pipe_pose.h"
-#include "etde/scs_cloud.h"
 
 namespace etde {
 
@@ -75,7 +76,8 @@ class BendNavigator {
 
   Params params_;
   ElbowLengthEstimator length_;
-  ScsCloud cloud_;  // the slab's points in the elbow frame (capacity: one skipped frame)
+  // The slab's points in the elbow plane (x, u; capacity: every skipped point of a frame).
+  std::vector<ElbowLengthEstimator::InPlanePoint> slab_;
 
   // Evidence from the straight pipe (fused reports before S_E).
   int start_n_ = 0;

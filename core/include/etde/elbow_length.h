@@ -19,6 +19,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "etde/elbow_tangent.h"
@@ -32,15 +33,36 @@ class ElbowLengthEstimator {
   explicit ElbowLengthEstimator(const Params& params);
   // l_E, or nullopt when the following straight is not seen. Allocation-free.
   std::optional<double> Estimate(const ScsCloud& points, double theta, const ElbowTangent& tangent);
+  // The same test on points already within δ_dE of the elbow plane, in its coordinates (x along
+  // X_S, u toward the bend; the bend navigator's slab, which it cuts itself). Allocation-free.
+  struct InPlanePoint {
+    double x = 0.0, u = 0.0;
+  };
+  std::optional<double> EstimateInPlane(std::span<const InPlanePoint> points,
+                                        const ElbowTangent& tangent);
 
  private:
   struct Band {
     double sum_x = 0.0, sum_u = 0.0;
     int count = 0;
   };
+  struct Edge {
+    double cos = 1.0, sin = 0.0;  // the direction of band edge k (angle k·width)
+  };
+  // One test: Begin (the bands for `tangent`; false when it is degenerate), Add every in-plane
+  // point within δ_dE, Finish (the first deviating centroid, Eq. l_E).
+  bool Begin(const ElbowTangent& tangent);
+  void Add(double x, double u);
+  std::optional<double> Finish() const;
+  // The band of the extrados point at (ax, au) from O_E (−1: φ ≤ 0, before S_E).
+  int BandOf(double ax, double au) const;
   static constexpr int kMaxBands = 720;
   ElbowParams elbow_;
   std::vector<Band> bands_;
+  std::vector<Edge> edges_;
+  ElbowTangent tangent_;  // of the test under way
+  double outer_ = 0.0, width_ = 0.0;
+  int n_ = 0;
 };
 
 }  // namespace etde

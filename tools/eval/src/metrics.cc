@@ -27,6 +27,38 @@ FrameRole RoleOf(const FrameRecord& record, const MetricOptions& options) {
   return FrameRole::kStraight;
 }
 
+const char* ToString(FrameRole role) {
+  switch (role) {
+    case FrameRole::kStraight:
+      return "straight";
+    case FrameRole::kApproach:
+      return "approach";
+    case FrameRole::kInside:
+      return "inside";
+    case FrameRole::kRunEnd:
+      return "run end";
+  }
+  return "?";
+}
+
+std::vector<PoseFailure> CollectPoseFailures(const RunRecord& run, const MetricOptions& options) {
+  std::vector<PoseFailure> out;
+  std::optional<TruthFeature> ahead, passed;  // the feature ahead, the last one passed
+  for (const FrameRecord& f : run.frames) {
+    if (ahead && (!f.next || f.next->id != ahead->id)) passed = ahead;
+    if (f.next) ahead = f.next;
+    const FrameRole role = RoleOf(f, options);
+    if (f.pose_ok || role == FrameRole::kRunEnd) continue;
+    PoseFailure failure{run.case_name, run.seed, f.frame, f.station_m, role, {}, {}};
+    if (passed) {
+      failure.past_feature_end_m = f.station_m - (passed->start_station_m + passed->length_m);
+      failure.passed_kind = passed->kind;
+    }
+    out.push_back(failure);
+  }
+  return out;
+}
+
 double AngleErrorDeg(double estimate_rad, double truth_rad) {
   double e = std::remainder(RadToDeg(estimate_rad - truth_rad), 360.0);  // [-180, 180]
   if (e <= -180.0) e += 360.0;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <map>
 
 namespace etde::eval {
@@ -21,6 +22,8 @@ void Accumulate(CaseResult& into, const RunRecord& run, const MetricOptions& opt
     if (!f.pose_ok) ++into.pose_failures;
     if (RoleOf(f, options) == FrameRole::kRunEnd) ++into.run_end_frames;
   }
+  const std::vector<PoseFailure> failures = CollectPoseFailures(run, options);
+  into.pose_failure_frames.insert(into.pose_failure_frames.end(), failures.begin(), failures.end());
   std::vector<FeatureOutcome> outcomes = EvaluateFeatures(run, options);
   into.outcomes.insert(into.outcomes.end(), outcomes.begin(), outcomes.end());
   into.straight.Add(EvaluateStraight(run, options));
@@ -337,7 +340,8 @@ std::string FormatTable(const SuiteResult& r) {
     line(
         "Through the bend, per bend case: l_E over every elbow frame reporting it (approach and "
         "inside) |error| median / p95 / bias; known at exit = l_E reported at the last inside "
-        "frame classified elbow; first known = arc travelled when first reported inside; re-acquired = true "
+        "frame classified elbow; first known = arc travelled when first reported inside; "
+        "re-acquired = true "
         "distance past the elbow end of the first trusted fitted pose");
     line(fmt::format("{:<{}}  {:>5}  {:>22}  {:>13}  {:>17}  {:>13}  {:>22}", "case", width,
                      "bends", "l_E % all frames", "known at exit", "exit |err| % max",
@@ -379,6 +383,24 @@ std::string FormatTable(const SuiteResult& r) {
         "  {} frames at the end of a simulated pipeline (its end inside the pose range) are not "
         "scored as straight pipe",
         r.all.run_end_frames));
+  if (!r.all.pose_failure_frames.empty()) {
+    const std::vector<PoseFailure>& all = r.all.pose_failure_frames;
+    line(
+        fmt::format("  the other {} failed fits (case seed frame: role, true station, past the "
+                    "end of the last feature passed):",
+                    all.size()));
+    constexpr std::size_t kShown = 40;
+    for (std::size_t i = 0; i < std::min(kShown, all.size()); ++i) {
+      const PoseFailure& f = all[i];
+      line(fmt::format(
+          "    {} {} {}: {}, {:.3f} m, {}", f.case_name, f.seed, f.frame, ToString(f.role),
+          f.station_m,
+          f.past_feature_end_m
+              ? fmt::format("{:.3f} m past the {}", *f.past_feature_end_m, ToString(*f.passed_kind))
+              : std::string("no feature passed")));
+    }
+    if (all.size() > kShown) line(fmt::format("    ... and {} more", all.size() - kShown));
+  }
   if (r.check_targets) {
     line("");
     line("Targets (issue 5, over the whole suite)");

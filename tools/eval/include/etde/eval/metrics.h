@@ -62,6 +62,21 @@ struct FeatureOutcome {
 // One outcome per feature that has at least one approach frame, in order of first appearance.
 std::vector<FeatureOutcome> EvaluateFeatures(const RunRecord& run, const MetricOptions& options);
 
+// A frame whose pose fit failed (not a run-end frame, whose far band lies past the pipe's end),
+// with where it lies: its role, and the true station past the end (S_E + l_E, O_T + l_T) of the
+// last feature the camera passed, if any (the re-acquisition after a feature).
+struct PoseFailure {
+  std::string case_name;
+  std::uint64_t seed = 0;
+  std::uint64_t frame = 0;
+  double station_m = 0;
+  FrameRole role = FrameRole::kStraight;
+  std::optional<double> past_feature_end_m;
+  std::optional<FeatureKind> passed_kind;
+};
+const char* ToString(FrameRole role);  // "straight" | "approach" | "inside" | "run end"
+std::vector<PoseFailure> CollectPoseFailures(const RunRecord& run, const MetricOptions& options);
+
 struct StraightStats {
   int frames = 0;
   double length_m = 0;    // Σ |station_k − station_{k−1}| over adjacent straight frames

@@ -26,6 +26,7 @@ struct CaseResult {
   std::uint64_t frames = 0;
   int pose_failures = 0;   // over all frames
   int run_end_frames = 0;  // role run end: the simulated pipe ends inside the pose range
+  std::vector<PoseFailure> pose_failure_frames;  // every failed fit outside the run ends
   std::vector<FeatureOutcome> outcomes;
   StraightStats straight;
   KindResult elbow, tee;

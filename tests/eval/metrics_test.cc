@@ -193,6 +193,33 @@ TEST(EvaluateStraight, CountsFalseFramesEventsAndLength) {
   EXPECT_NEAR(s.FalsePerKm(), 4.0 / ((149 + 175) * kStep / 1000.0), 1e-9);
 }
 
+TEST(CollectPoseFailures, RoleAndDistancePastTheLastFeature) {
+  // An elbow from station 10 m, l_E 1.2 m (its end at 11.2 m); the camera inside until 11.225.
+  RunRecord run = MakeRun(0.0, 20.0, {Feature{FeatureKind::kElbow, 1, 10.0, 1.225, 0, 0.762, 1.2}});
+  for (FrameRecord& f : run.frames)
+    if (f.next) f.next->start_station_m = 10.0;
+  const MetricOptions options;
+  auto at = [&](double station) -> FrameRecord& {
+    return run.frames[static_cast<std::size_t>(std::lround(station / kStep))];
+  };
+  at(2.0).pose_ok = false;   // straight, before the elbow
+  at(9.0).pose_ok = false;   // approach
+  at(11.5).pose_ok = false;  // the following straight, 0.3 m past the end
+  at(20.0).pose_ok = false;  // run end: not listed
+  at(20.0).pipe_ends_in_pose_range = true;
+  const std::vector<PoseFailure> failures = CollectPoseFailures(run, options);
+  ASSERT_EQ(failures.size(), 3u);
+  EXPECT_EQ(failures[0].role, FrameRole::kStraight);
+  EXPECT_FALSE(failures[0].past_feature_end_m);
+  EXPECT_EQ(failures[1].role, FrameRole::kApproach);
+  EXPECT_FALSE(failures[1].past_feature_end_m);
+  EXPECT_EQ(failures[2].role, FrameRole::kStraight);
+  ASSERT_TRUE(failures[2].past_feature_end_m);
+  EXPECT_NEAR(*failures[2].past_feature_end_m, 0.3, 1e-9);
+  EXPECT_EQ(failures[2].passed_kind, FeatureKind::kElbow);
+  EXPECT_EQ(failures[2].frame, at(11.5).frame);
+}
+
 TEST(Quantile, InterpolatesBetweenClosestRanks) {
   const std::vector<double> v{4.0, 1.0, 3.0, 2.0};
   EXPECT_DOUBLE_EQ(*Quantile(v, 0.5), 2.5);

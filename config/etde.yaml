@@ -165,13 +165,17 @@ tracker:
   # σ fusion does not average out [0..90 deg]
   elbow_theta_floor_deg: 0.08329
   # per-frame σ at distance 0 [0..10]
-  elbow_radius_sigma_rel: 0.004224
+  elbow_radius_sigma_rel: 0.004957
   # per-frame σ growth per metre of distance [0..10]
   elbow_radius_sigma_per_m_rel: 0
   # per-frame σ growth with 1 m / (visible extent + 0.05 m) [0..10]
-  elbow_radius_sigma_edge_rel: 0.001845
+  elbow_radius_sigma_edge_rel: 0.001523
   # σ fusion does not average out [0..10]
   elbow_radius_floor_rel: 0
+  # per-frame mean error, removed before fusing [-10..10]
+  elbow_radius_bias_rel: -0.00056
+  # per-frame mean error growth with 1 m / (visible extent + 0.05 m) [-10..10]
+  elbow_radius_bias_edge_rel: -0.0004945
   # per-frame σ at distance 0 [0..10 m]
   elbow_distance_sigma_m: 0.001418
   # per-frame σ growth per metre of distance [0..10 m]
@@ -180,6 +184,10 @@ tracker:
   elbow_distance_sigma_edge_m: 0.0005027
   # σ fusion does not average out [0..10 m]
   elbow_distance_floor_m: 0
+  # per-frame mean error, removed before fusing [-10..10 m]
+  elbow_distance_bias_m: 0
+  # per-frame mean error growth with 1 m / (visible extent + 0.05 m) [-10..10 m]
+  elbow_distance_bias_edge_m: 0
   # per-frame σ at distance 0 [0..10]
   elbow_length_sigma_rel: 0.000114
   # per-frame σ growth per metre of distance [0..10]
@@ -188,6 +196,10 @@ tracker:
   elbow_length_sigma_edge_rel: 0.02718
   # σ fusion does not average out [0..10]
   elbow_length_floor_rel: 0.005536
+  # per-frame mean error, removed before fusing [-10..10]
+  elbow_length_bias_rel: 0
+  # per-frame mean error growth with 1 m / (visible extent + 0.05 m) [-10..10]
+  elbow_length_bias_edge_rel: 0
   # per-frame σ at distance 0 [0..90 deg]
   tee_theta_sigma_deg: 0.08848
   # per-frame σ growth per m [0..90 deg]
@@ -204,6 +216,10 @@ tracker:
   tee_radius_sigma_edge_rel: 0.003414
   # σ fusion does not average out [0..10]
   tee_radius_floor_rel: 0.002583
+  # per-frame mean error, removed before fusing [-10..10]
+  tee_radius_bias_rel: 0
+  # per-frame mean error growth with 1 m / (visible extent + 0.05 m) [-10..10]
+  tee_radius_bias_edge_rel: 0
   # per-frame σ at distance 0 [0..10 m]
   tee_distance_sigma_m: 0.003129
   # per-frame σ growth per metre of distance [0..10 m]
@@ -212,6 +228,10 @@ tracker:
   tee_distance_sigma_edge_m: 0.001628
   # σ fusion does not average out [0..10 m]
   tee_distance_floor_m: 0.00267
+  # per-frame mean error, removed before fusing [-10..10 m]
+  tee_distance_bias_m: 0
+  # per-frame mean error growth with 1 m / (visible extent + 0.05 m) [-10..10 m]
+  tee_distance_bias_edge_m: 0
   # per-frame σ at distance 0 [0..10]
   tee_length_sigma_rel: 0.003236
   # per-frame σ growth per metre of distance [0..10]
@@ -220,3 +240,7 @@ tracker:
   tee_length_sigma_edge_rel: 0.003414
   # σ fusion does not average out [0..10]
   tee_length_floor_rel: 0.002583
+  # per-frame mean error, removed before fusing [-10..10]
+  tee_length_bias_rel: 0
+  # per-frame mean error growth with 1 m / (visible extent + 0.05 m) [-10..10]
+  tee_length_bias_edge_rel: 0

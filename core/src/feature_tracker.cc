@@ -89,6 +89,16 @@ double FeatureTracker::SigmaOf(const Measurement& meas, int parameter, double d,
   return std::max(sigma, 1e-9);
 }
 
+void FeatureTracker::RemoveBias(const Measurement& meas, int parameter,
+                                std::optional<double>& z) const {
+  if (!z) return;
+  constexpr double kExtentOffsetM = 0.05;  // as in SigmaOf
+  const SigmaModel& m = ModelOf(p_, meas.kind, parameter);
+  const double bias = m.bias + m.bias_edge / (std::max(meas.extent, 0.0) + kExtentOffsetM);
+  // Relative models: the error is relative to the estimate, e = (z − truth) / z.
+  *z -= parameter == kRadius || parameter == kLength ? bias * *z : bias;
+}
+
 void FeatureTracker::Predict(Slot& slot, double odometer_m) const {
   if (slot.start.known) {
     const double q = p_.odometry_sigma_per_m * p_.odometry_sigma_per_m;
@@ -301,6 +311,11 @@ const FeatureTracks& FeatureTracker::Update(const FrameReport& report) {
         const double far_point = elbow ? std::sqrt(r * r + 2.0 * *m.radius * r) : 2.0 * *m.radius;
         m.extent = std::max(etde_far_m_ - (*m.distance + far_point), 0.0);
       }
+      // The estimator's mean error at this extent (calibrated), removed before anything
+      // compares or fuses the values; θ has none.
+      RemoveBias(m, kRadius, m.radius);
+      RemoveBias(m, kDistance, m.distance);
+      RemoveBias(m, kLength, m.length);
       const double rms = report.pose.ok() ? report.pose.rms_residual_m / p_.pose_rms_ref_m : 0.0;
       m.quality = std::sqrt(1.0 + rms * rms);
       const int i = Associate(m);

@@ -5,14 +5,17 @@
 namespace etde {
 
 // Calibrated by tools/eval/calibrate_tracker.py on config/eval/tracker_training.yaml (step 1:
-// a, b, c on the training frames ≥ 0.5 m before the feature; step 2: the floors for 95 % 2σ
-// coverage of the tracked errors at 0.8–1.2 m; docs/results.md "Feature tracker"). A floor of 0:
-// the tracked errors there are within 2σ without one. Order: {a, b, c, floor}.
+// a, b, c and the mean error on the training frames ≥ 0.5 m before the feature; step 2: the
+// floors for 95 % 2σ coverage of the tracked errors at 0.8–1.2 m; docs/results.md "Feature
+// tracker"). A floor of 0: the tracked errors there are within 2σ without one. A mean error for
+// R_E only: none is modelled for θ, Δx is kept unbiased, and the tees' r_B mean error on the
+// training suite (+0.6 %) did not carry over to other tees (docs/results.md).
+// Order: {a, b, c, floor, bias, bias_edge}.
 TrackerParams::TrackerParams()
     : odometry_sigma_per_m(0.01),
       pose_rms_ref_m(0.01),
       elbow_theta{DegToRad(0.3014), 0.0, DegToRad(0.00985), DegToRad(0.08329)},
-      elbow_radius{0.004224, 0.0, 0.001845, 0.0},
+      elbow_radius{0.004957, 0.0, 0.001523, 0.0, -0.00056, -0.0004945},
       elbow_distance{0.001418, 0.0, 0.0005027, 0.0},
       elbow_length{0.000114, 0.0, 0.02718, 0.005536},
       tee_theta{DegToRad(0.08848), DegToRad(0.329), DegToRad(0.02428), DegToRad(0.1895)},
@@ -119,8 +122,9 @@ void Visit(TeeParams& p, ParamVisitor& v) {
          "outer outliers this near bands.etde_far_m mean the branch is cut off: unknown");
 }
 
-// One SigmaModel as four keys: NAME_sigma, NAME_sigma_per_m, NAME_sigma_edge, NAME_floor (with
-// `unit` appended, or as angles in degrees when `angle`).
+// One SigmaModel as the keys NAME_sigma, NAME_sigma_per_m, NAME_sigma_edge, NAME_floor, NAME_bias,
+// NAME_bias_edge (with `unit` appended), or, for an angle, the first four in degrees: θ has no bias
+// model (about the pipe axis every direction is alike, so its error has no common sign).
 void VisitSigma(std::string_view name, SigmaModel& m, bool angle, std::string_view unit,
                 ParamVisitor& v) {
   const std::string base(name);
@@ -139,6 +143,10 @@ void VisitSigma(std::string_view name, SigmaModel& m, bool angle, std::string_vi
   v.Real(base + "_sigma_edge" + suffix, m.sigma_edge, 0.0, 10.0, unit,
          "per-frame σ growth with 1 m / (visible extent + 0.05 m)");
   v.Real(base + "_floor" + suffix, m.floor, 0.0, 10.0, unit, "σ fusion does not average out");
+  v.Real(base + "_bias" + suffix, m.bias, -10.0, 10.0, unit,
+         "per-frame mean error, removed before fusing");
+  v.Real(base + "_bias_edge" + suffix, m.bias_edge, -10.0, 10.0, unit,
+         "per-frame mean error growth with 1 m / (visible extent + 0.05 m)");
 }
 
 void Visit(TrackerParams& p, ParamVisitor& v) {

@@ -216,6 +216,65 @@ TEST(FeatureTracker, SigmaGrowsAsLessOfTheFeatureIsVisibleBeyondItsFarPoint) {
   }
 }
 
+TEST(FeatureTracker, MeanErrorAtTheVisibleExtentIsRemovedBeforeFusing) {
+  // Measurements that carry exactly the modelled mean error β(e) = bias + bias_edge / (e + 0.05)
+  // at extents from 0 to 0.6 m: relative for R (z = truth / (1 − β)), absolute for Δx (z = truth
+  // + β). With the model removed every frame measures the truth, so the track holds it exactly.
+  Params params = TestParams();
+  params.tracker.elbow_radius = {0.02, 0.0, 0.004, 0.0, -0.004, -0.0005};
+  params.tracker.tee_radius = {0.02, 0.0, 0.004, 0.0, 0.006, -0.001};
+  params.tracker.elbow_distance = {0.01, 0.0, 0.0, 0.0, 0.002, 0.0001};
+  params.tracker.tee_distance = params.tracker.elbow_distance;
+  params.tracker.odometry_sigma_per_m = 0.0;
+  const double r = 0.242;  // pose D = 0.484 m
+  for (const bool elbow : {true, false}) {
+    const SigmaModel& mr = elbow ? params.tracker.elbow_radius : params.tracker.tee_radius;
+    const SigmaModel& md = params.tracker.elbow_distance;
+    const double radius = elbow ? 0.76 : 0.24;
+    const double start = 5.0;  // S_E / O_T on the odometer
+    FeatureTracker tracker(params);
+    const FeatureTracks* out = nullptr;
+    for (int k = 0; k < 8; ++k) {
+      const double odo = 3.4 + 0.05 * k;
+      const double d = start - odo;
+      // The tracker computes the extent from the measured values: solve for them (fixed point).
+      double zr = radius, zd = d;
+      for (int it = 0; it < 50; ++it) {
+        const double far_z = zd + (elbow ? std::sqrt(r * r + 2 * zr * r) : 2 * zr);
+        const double ez = std::max(params.bands.etde_far_m - far_z, 0.0);
+        zr = radius / (1.0 - (mr.bias + mr.bias_edge / (ez + 0.05)));
+        zd = d + md.bias + md.bias_edge / (ez + 0.05);
+      }
+      FrameReport f = elbow ? ElbowFrame(k, odo, 0.0, zr, zd) : TeeFrame(k, odo, 0.0, zr, zd);
+      f.pose.pose.d_max = f.pose.pose.d_min = 2 * r;
+      out = &tracker.Update(f);
+    }
+    ASSERT_EQ(out->count, 1);
+    EXPECT_NEAR(out->tracks[0].radius.value, radius, 1e-9) << (elbow ? "elbow" : "tee");
+    EXPECT_NEAR(out->tracks[0].distance.value, start - (3.4 + 0.05 * 7), 1e-9)
+        << (elbow ? "elbow" : "tee");
+    EXPECT_EQ(out->tracks[0].radius.fused, 8);
+  }
+}
+
+TEST(FeatureTracker, ConfirmedTrackWithoutDistanceClosesAfterLostAfter) {
+  // θ only (Δx never measured): the track cannot be closed by position, so it closes once
+  // tracker.lost_after_m of odometer has passed without a detection, and not before.
+  const Params params = TestParams();
+  FeatureTracker tracker(params);
+  for (int k = 0; k < 3; ++k)
+    tracker.Update(ElbowFrame(k, 1.0 + 0.05 * k, 0.2, std::nullopt, std::nullopt));
+  const double last = 1.1;
+  const double lost = params.tracker.lost_after_m;
+  const FeatureTracks& before = tracker.Update(Straight(3, last + lost - 0.01));
+  ASSERT_EQ(before.count, 1);
+  EXPECT_EQ(before.tracks[0].status, TrackStatus::kConfirmed);
+  const FeatureTracks& after = tracker.Update(Straight(4, last + lost + 0.01));
+  ASSERT_EQ(after.count, 1);
+  EXPECT_EQ(after.tracks[0].status, TrackStatus::kClosed);
+  EXPECT_EQ(tracker.Update(Straight(5, last + lost + 0.05)).count, 0);
+}
+
 TEST(FeatureTracker, ChiSquareGatesMatchTheirQuantiles) {
   // One σ beyond the gate is rejected, just inside is fused (1 degree of freedom: gate_sigma²).
   for (const double k : {2.0, 3.0}) {

@@ -15,10 +15,14 @@ estimates degrade in a way a + b d + c x does not follow; the tracker is scored 
   x     the visible extent beyond the far point, 1 m / (e + 0.05 m), e = etde_far_m - (dx +
         sqrt(r^2 + 2 R r)) for an elbow, etde_far_m - (dx + 2 r_B) for a tee, 0 when dx or the
         radius is unknown (as FeatureTracker computes it);
-  bias  per feature (case, seed, feature id): the mean of e over its frames -- the error every
-        frame of that feature shares, which fusing does not average out;
+  model the estimator's mean error at extent x, m = bias + bias_edge x (for the parameters of
+        --bias, default elbow radius, and only with --min-bias-features features or more; 0
+        elsewhere: theta has none, dx is kept unbiased), the least squares of e on (1, x) weighted by
+        1 / sigma^2 of a first fit of a, b, c; the tracker subtracts it before fusing;
+  bias  per feature (case, seed, feature id): the mean of e - m over its frames -- the error
+        every frame of that feature shares, which fusing does not average out;
   floor the root mean square of the biases over the features;
-  a,b,c the random part r = e - bias as sigma = a + b d + c x: least squares of
+  a,b,c the random part r = e - m - bias as sigma = a + b d + c x: least squares of
         sqrt(pi/2) |r| (E|r| = sigma sqrt(2/pi) for a normal r) on (1, d, x), coefficients >= 0
         (a negative one is dropped and the rest refitted), a >= 1 % of the mean.
 The per-frame evidence factor g (pose rms residual) multiplies sigma in the tracker; here it is
@@ -94,7 +98,7 @@ def refit_floors(args, out):
         rows = [r for r in csv.DictReader(f)
                 if r["track_confirmed"] == "1" and abs(float(r["true_distance_m"]) - args.at)
                 <= args.window]
-    for (kind, name), (a, b, c, floor, unit, n, nf) in list(out.items()):
+    for (kind, name), (a, b, c, floor, unit, n, nf, model) in list(out.items()):
         column = dict((p[0], p[1]) for p in PARAMS)[name]
         suffix = "_deg" if unit == "deg" else ("_m" if unit == "m" else "_rel")
         f_used = used.get(f"{kind}_{name}_floor{suffix}")
@@ -126,7 +130,7 @@ def refit_floors(args, out):
             lo, hi = (mid, hi) if coverage(mid) < 0.95 else (lo, mid)
         print(f"# {kind} {name}: floor {f_used:.4g} -> {hi:.4g} ({len(pairs)} tracked frames, "
               f"coverage {coverage(f_used):.3f} -> {coverage(hi):.3f})", file=sys.stderr)
-        out[(kind, name)] = (a, b, c, hi, unit, n, nf)
+        out[(kind, name)] = (a, b, c, hi, unit, n, nf, model)
 
 
 def main():
@@ -140,6 +144,13 @@ def main():
     parser.add_argument("--min-distance", type=float, default=0.5,
                         help="fit on frames at least this far (true dx, m) from the feature: "
                              "nearer, the per-frame estimates degrade (default 0.5 m)")
+    parser.add_argument("--bias", default="elbow_radius",
+                        help="comma-separated KIND_PARAMETER (radius or length) to fit a mean "
+                             "error for (default elbow_radius: the tees' r_B mean error on the "
+                             "training suite did not carry over to other tees, docs/results.md)")
+    parser.add_argument("--min-bias-features", type=int, default=5,
+                        help="fit the mean error model only on at least this many features "
+                             "(default 5; fewer: no bias model)")
     parser.add_argument("--tracks", help="step 2: etde-eval --frames-csv of a run with --sets")
     parser.add_argument("--sets", help="step 2: the file with the --set line that run used")
     parser.add_argument("--at", type=float, default=1.0, help="step 2: distance (m), default 1")
@@ -182,30 +193,48 @@ def main():
                 print(f"# {kind} {name}: {len(samples)} samples, kept the current values",
                       file=sys.stderr)
                 continue
-            by_feature = defaultdict(list)
-            for key, _, e, _, _ in samples:
-                by_feature[key].append(e)
-            bias = {k: sum(v) / len(v) for k, v in by_feature.items()}
-            floor = math.sqrt(sum(b * b for b in bias.values()) / len(bias))
             features = [(d, x) for _, d, _, _, x in samples]
-            ys = [math.sqrt(math.pi / 2) * abs(e - bias[k]) / g for k, _, e, g, _ in samples]
-            a, b, c = fit(features, ys)
-            out[(kind, name)] = (a, b, c, floor, unit, len(samples), len(bias))
+
+            def random_part(model):
+                by_feature = defaultdict(list)
+                for key, _, e, _, x in samples:
+                    by_feature[key].append(e - model[0] - model[1] * x)
+                bias = {k: sum(v) / len(v) for k, v in by_feature.items()}
+                floor = math.sqrt(sum(b * b for b in bias.values()) / len(bias))
+                ys = [math.sqrt(math.pi / 2) * abs(e - model[0] - model[1] * x - bias[k]) / g
+                      for k, _, e, g, x in samples]
+                return fit(features, ys), floor, len(bias)
+
+            model = (0.0, 0.0)
+            (a, b, c), floor, nf = random_part(model)
+            if f"{kind}_{name}" in args.bias.split(",") and nf >= args.min_bias_features:
+                w = [1.0 / max(g * (a + b * d + c * x), 1e-12) ** 2 for _, d, _, g, x in samples]
+                m = [[sum(wi * ci * cj for wi, (ci, cj) in zip(w, ((1.0, 1.0),) * len(w))),
+                      sum(wi * x for wi, (_, _, _, _, x) in zip(w, samples))],
+                     [sum(wi * x for wi, (_, _, _, _, x) in zip(w, samples)),
+                      sum(wi * x * x for wi, (_, _, _, _, x) in zip(w, samples))]]
+                v = [sum(wi * e for wi, (_, _, e, _, _) in zip(w, samples)),
+                     sum(wi * e * x for wi, (_, _, e, _, x) in zip(w, samples))]
+                model = tuple(solve(m, v) or (0.0, 0.0))
+                (a, b, c), floor, nf = random_part(model)
+            out[(kind, name)] = (a, b, c, floor, unit, len(samples), nf, model)
 
     if args.tracks:
         refit_floors(args, out)
 
     print("# per-frame sigma = a + b d + c x (relative for radius and length), "
-          "floor = rms feature bias")
-    for (kind, name), (a, b, c, floor, unit, n, nf) in out.items():
+          "floor = rms feature bias, mean error bias + bias_edge x")
+    for (kind, name), (a, b, c, floor, unit, n, nf, model) in out.items():
         print(f"# {kind} {name}: {n} frames of {nf} features: a {a:.4g}, b {b:.4g} /m, "
-              f"c {c:.4g}, floor {floor:.4g} ({unit})")
+              f"c {c:.4g}, floor {floor:.4g}, bias {model[0]:.4g} + {model[1]:.4g} x ({unit})")
     print("\n# as --set arguments:")
     sets = []
-    for (kind, name), (a, b, c, floor, unit, _, _) in out.items():
+    for (kind, name), (a, b, c, floor, unit, _, _, model) in out.items():
         suffix = "_deg" if unit == "deg" else ("_m" if unit == "m" else "_rel")
-        for key, value in (("sigma", a), ("sigma_per_m", b), ("sigma_edge", c),
-                           ("floor", floor)):
+        keys = [("sigma", a), ("sigma_per_m", b), ("sigma_edge", c), ("floor", floor)]
+        if unit != "deg":
+            keys += [("bias", model[0]), ("bias_edge", model[1])]
+        for key, value in keys:
             sets.append(f"--set tracker.{kind}_{name}_{key}{suffix}={value:.4g}")
     print(" ".join(sets))
     print("\n# the tracker section's keys (config/etde.yaml):")

@@ -44,7 +44,14 @@
 //      up to 10 %);
 //   g  = √(1 + (pose rms residual / tracker.pose_rms_ref_m)²): a poorly fitted straight pipe
 //      degrades every parameter judged against it.
-// a, b, c and σ_floor are calibrated by tools/eval/calibrate_tracker.py on the suite
+// Per-frame bias: before a detection is associated or fused, the per-frame estimator's mean error
+// at the frame's extent e, β = bias + bias_edge·(1 m)/(e + 0.05 m), is removed (z ← z − β for Δx,
+// z ← z·(1 − β) for R and l, whose error is relative to the estimate). The first frames that
+// measure R_E see little of the bend past T_E and err low (−2.5 % on average with e < 0.05 m on
+// the training suite): fusion averages out only the random part, and this common part would
+// otherwise stay in the track. θ has no bias model (about the pipe axis every direction is
+// alike); the tees' r_B error is a bias of each tee that a common model does not describe.
+// a, b, c, σ_floor and the bias are calibrated by tools/eval/calibrate_tracker.py on the suite
 // config/eval/tracker_training.yaml (other geometry and seeds than the evaluation suites);
 // params.cc holds the result.
 //
@@ -146,6 +153,8 @@ class FeatureTracker {
   void Open(const Measurement& m);
   void Retire(double odometer_m);
   void Publish(std::uint64_t frame_index, double odometer_m);
+  // Subtracts the calibrated mean error of `parameter` at the measurement's extent from z.
+  void RemoveBias(const Measurement& m, int parameter, std::optional<double>& z) const;
   // Per-frame σ of a parameter of measurement `m` at distance d.
   double SigmaOf(const Measurement& m, int parameter, double d, double value) const;
 

@@ -170,13 +170,17 @@ struct TeeParams {
 // d with the feature visible over e metres of the ETDE band beyond its far point (an elbow's
 // tangent point T_E, a tee's E_T): (sigma + sigma_per_m·d + sigma_edge·(1 m)/(e + 0.05 m))·g,
 // relative to the value for radius and length; floor: the part of the error fusion does not
-// average out. Calibrated by tools/eval/calibrate_tracker.py on
+// average out; bias + bias_edge·(1 m)/(e + 0.05 m): the per-frame estimator's mean error at
+// that visible extent, removed before fusing (relative to the estimate for radius and length;
+// none for θ). Calibrated by tools/eval/calibrate_tracker.py on
 // config/eval/tracker_training.yaml (docs/results.md).
 struct SigmaModel {
   double sigma = 0.0;
   double sigma_per_m = 0.0;
   double sigma_edge = 0.0;
   double floor = 0.0;
+  double bias = 0.0;
+  double bias_edge = 0.0;
 };
 
 struct TrackerParams {
@@ -186,8 +190,10 @@ struct TrackerParams {
   double gate_sigma = 3.0;  // χ² gates at this many σ (1 degree of freedom)
   int max_rejections = 3;   // gated out this often in a row: re-initialised from the newest
   int confirm_detections = 3;
-  double tentative_timeout_m = 0.5;    // a tentative track undetected this far is dropped
-  double lost_after_m = 2.5;           // a confirmed track with Δx unknown: closed after this
+  double tentative_timeout_m = 0.5;  // a tentative track undetected this far is dropped
+  // A confirmed track with Δx unknown is closed after this much odometer without a detection:
+  // the feature was at most bands.etde_far_m (2.0 m) ahead when last seen, so it has been reached.
+  double lost_after_m = 2.5;
   double close_margin_m = 0.2;         // closed when Δx < −(l + this)
   double min_update_distance_m = 0.0;  // no fusion from here on (at or inside the feature)
   double odometry_sigma_per_m = 0.0;   // random walk of the odometer: σ² grows by this² per m

@@ -6,6 +6,7 @@
 // degraded (report_assembler.h gives the exact rule). Every report also goes through the feature
 // tracker (feature_tracker.h), whose tracks are published on etde/feature after the report.
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cstdio>
 #include <string>
 
@@ -18,6 +19,7 @@
 #include "etde/dds/reader_waitset.h"
 #include "etde/dds/report_assembler.h"
 #include "etde/dds/signals.h"
+#include "etde/dds/writer_stats.h"
 #include "etde/feature_aware_pose.h"
 #include "etde/feature_tracker.h"
 #include "etde/io/errors.h"
@@ -40,12 +42,54 @@ struct Tracking {
   etde_msg_FeatureTracks msg{};
 };
 
+// Where each frame's time went inside ETDE (--stage-log): CLOCK_REALTIME stamps, comparable
+// with the camera's publish_ns and a monitor's received_ns on the same host. One slot per frame
+// in flight (the assembler holds at most 8); a line per report, written after it went out.
+class StageLog {
+ public:
+  struct Stages {
+    std::uint64_t frame = 0;
+    std::int64_t taken_ns = 0, work_ns = 0, elbow_ns = 0, tee_ns = 0;
+  };
+  explicit StageLog(const std::string& path) {
+    if (path.empty()) return;
+    file_ = std::fopen(path.c_str(), "w");
+    if (file_ == nullptr) throw etde::io::IoError("cannot write --stage-log " + path);
+  }
+  ~StageLog() {
+    if (file_ != nullptr) std::fclose(file_);
+  }
+  StageLog(const StageLog&) = delete;
+  StageLog& operator=(const StageLog&) = delete;
+  bool on() const { return file_ != nullptr; }
+  Stages& At(std::uint64_t frame) {
+    Stages& s = slots_[frame % slots_.size()];
+    if (s.frame != frame) s = Stages{frame};
+    return s;
+  }
+  void Write(std::uint64_t frame, std::int64_t publish_ns, std::int64_t report_ns, bool degraded) {
+    if (file_ == nullptr) return;
+    const Stages& s = At(frame);
+    std::fprintf(file_,
+                 "{\"frame\":%llu,\"publish_ns\":%lld,\"taken_ns\":%lld,\"work_ns\":%lld,"
+                 "\"elbow_ns\":%lld,\"tee_ns\":%lld,\"report_ns\":%lld,\"degraded\":%s}\n",
+                 static_cast<unsigned long long>(frame), static_cast<long long>(publish_ns),
+                 static_cast<long long>(s.taken_ns), static_cast<long long>(s.work_ns),
+                 static_cast<long long>(s.elbow_ns), static_cast<long long>(s.tee_ns),
+                 static_cast<long long>(report_ns), degraded ? "true" : "false");
+  }
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::array<Stages, 16> slots_{};
+};
+
 // Publishes every report that is complete or expired, in frame order, and feeds each to the
 // pose step's range policy (which needs every fused report, in frame order, like EtdePipeline)
 // and to the feature tracker, whose tracks go out on etde/feature right after the report.
 void PublishReady(ReportAssembler& assembler, const Writers& writers, HealthReporter& health,
                   etde::FeatureAwarePoseEstimator& pose_estimator, Tracking& tracking,
-                  etde_msg_FrameReport& msg) {
+                  etde_msg_FrameReport& msg, StageLog& stages) {
   while (auto ready = assembler.Pop()) {
     pose_estimator.Observe(ready->report);
     const etde::FeatureTracks& tracks = tracking.tracker.Update(ready->report);
@@ -58,6 +102,8 @@ void PublishReady(ReportAssembler& assembler, const Writers& writers, HealthRepo
     tracking.msg.stamp_ns = ready->report.stamp_ns;
     tracking.msg.report_ns = msg.report_ns;
     Check(dds_write(writers.feature, &tracking.msg), "publishing the feature tracks");
+    stages.Write(ready->report.frame_index, ready->publish_ns, msg.report_ns,
+                 ready->report.degraded);
     if (ready->report.degraded) {
       health.CountDegradedReport();
       std::string missing = ready->elbow_missing && ready->tee_missing ? "EDE and TDE"
@@ -73,17 +119,19 @@ void PublishReady(ReportAssembler& assembler, const Writers& writers, HealthRepo
 // missing is counted late.
 void CollectResults(dds_entity_t elbow_reader, dds_entity_t tee_reader, ReportAssembler& assembler,
                     HealthReporter& health, etde_msg_ElbowEstimate& elbow,
-                    etde_msg_TeeEstimate& tee) {
+                    etde_msg_TeeEstimate& tee, StageLog& stages) {
   dds_sample_info_t info;
   while (TakeNext(elbow_reader, &elbow, info)) {
+    if (stages.on() && info.valid_data) stages.At(elbow.frame_index).elbow_ns = RealtimeNs();
     if (info.valid_data && !assembler.AddElbow(ElbowFromWire(elbow))) health.CountLate();
   }
   while (TakeNext(tee_reader, &tee, info)) {
+    if (stages.on() && info.valid_data) stages.At(tee.frame_index).tee_ns = RealtimeNs();
     if (info.valid_data && !assembler.AddTee(TeeFromWire(tee))) health.CountLate();
   }
 }
 
-int RunPose(const CommonOptions& options) {
+int RunPose(const CommonOptions& options, const std::string& stage_log) {
   const etde::Params params = options.LoadParams();
   if (options.print_qos) {
     PrintQosTable(FramePeriod(params));
@@ -97,10 +145,9 @@ int RunPose(const CommonOptions& options) {
   const dds_entity_t elbow_reader = participant.CreateReader(Topic::kElbowEstimate);
   const dds_entity_t tee_reader = participant.CreateReader(Topic::kTeeEstimate);
   const Writers writers{
-      participant.CreateWriter(Topic::kPose), participant.CreateWriter(Topic::kElbowWork),
+      participant.CreateWriter(Topic::kPose),    participant.CreateWriter(Topic::kElbowWork),
       participant.CreateWriter(Topic::kTeeWork), participant.CreateWriter(Topic::kReport),
-      participant.CreateWriter(Topic::kFeature),
-      participant.CreateWriter(Topic::kPreview)};
+      participant.CreateWriter(Topic::kFeature), participant.CreateWriter(Topic::kPreview)};
   HealthReporter health(participant, "pose");
   health.Watch(frame_reader, true, "frames");
   health.Watch(elbow_reader, true, "EDE estimates");
@@ -118,6 +165,7 @@ int RunPose(const CommonOptions& options) {
   partitioner.ReserveWorkItems(elbow_item, tee_item);
   etde::Frame frame;
   ReportAssembler assembler;
+  StageLog stages(stage_log);
   etde_msg_PointCloudFrame frame_msg{};
   etde_msg_ElbowEstimate elbow_msg{};
   etde_msg_TeeEstimate tee_msg{};
@@ -139,11 +187,12 @@ int RunPose(const CommonOptions& options) {
 
   while (!StopRequested()) {
     waitset.Wait(DDS_MSECS(20));
-    CollectResults(elbow_reader, tee_reader, assembler, health, elbow_msg, tee_msg);
-    PublishReady(assembler, writers, health, pose_estimator, tracking, report_msg);
+    CollectResults(elbow_reader, tee_reader, assembler, health, elbow_msg, tee_msg, stages);
+    PublishReady(assembler, writers, health, pose_estimator, tracking, report_msg, stages);
 
     while (TakeNext(frame_reader, &frame_msg, info)) {
       if (!info.valid_data) continue;
+      if (stages.on()) stages.At(frame_msg.frame_index).taken_ns = RealtimeNs();
       const SampleCheck check = CheckFrame(frame_msg);
       if (check != SampleCheck::kOk) {
         health.CountRejected();
@@ -166,9 +215,9 @@ int RunPose(const CommonOptions& options) {
       WireToFrame(frame_msg, frame);
       // Fig. 14: frame k-1's results are due now; whatever has not arrived is missing. They are
       // fused and published before frame k's pose, whose range depends on the reports so far.
-      CollectResults(elbow_reader, tee_reader, assembler, health, elbow_msg, tee_msg);
+      CollectResults(elbow_reader, tee_reader, assembler, health, elbow_msg, tee_msg, stages);
       assembler.ExpireBefore(frame.meta.index);
-      PublishReady(assembler, writers, health, pose_estimator, tracking, report_msg);
+      PublishReady(assembler, writers, health, pose_estimator, tracking, report_msg, stages);
 
       const etde::PoseResult& pose = pose_estimator.Estimate(frame);  // §4.1, feature-aware
       pose_msg.frame_index = frame.meta.index;
@@ -190,6 +239,7 @@ int RunPose(const CommonOptions& options) {
                      /*work_sent=*/true, frame_msg.publish_ns, t1);
       Check(dds_write(writers.elbow_work, &elbow_work_msg), "sending the elbow work item");
       Check(dds_write(writers.tee_work, &tee_work_msg), "sending the tee work item");
+      if (stages.on()) stages.At(frame.meta.index).work_ns = RealtimeNs();
       health.RecordProcessing(static_cast<double>(t1 - t0) * 1e-9);
       if (preview_sampler.Sample(frame, pose, pose_estimator.decision().etde_near_m, preview)) {
         PreviewToWire(preview, frame_msg.publish_ns, preview_msg);
@@ -199,13 +249,16 @@ int RunPose(const CommonOptions& options) {
 
     // No next frame (camera stopped or stalled): give results two frame periods at most.
     assembler.ExpireOpenedBefore(MonotonicNs() - give_up_ns);
-    PublishReady(assembler, writers, health, pose_estimator, tracking, report_msg);
+    PublishReady(assembler, writers, health, pose_estimator, tracking, report_msg, stages);
     health.Poll();
   }
 
   health.PublishStopping();
   dds_sample_free(&frame_msg, &etde_msg_PointCloudFrame_desc, DDS_FREE_CONTENTS);
-  std::fprintf(stderr, "etde-pose: stopped\n");
+  // Whether a reader (the tether relay, a monitor) ever throttled the report path.
+  std::fprintf(stderr, "etde-pose: stopped; report writer: %s; feature writer: %s\n",
+               FormatWriterStats(ReadWriterStats(writers.report)).c_str(),
+               FormatWriterStats(ReadWriterStats(writers.feature)).c_str());
   return 0;
 }
 
@@ -220,6 +273,11 @@ int main(int argc, char** argv) {
       "for the surface) and etde/health."};
   CommonOptions options;
   AddCommonOptions(app, options);
+  std::string stage_log;
+  app.add_option("--stage-log", stage_log,
+                 "write, per report, a JSON line of where the frame's time went in ETDE "
+                 "(CLOCK_REALTIME ns: camera publish, frame taken, work items sent, EDE and TDE "
+                 "results taken, report published), to find what a latency tail is made of");
   if (const int rc = ParseCommandLine(app, argc, argv); rc >= 0) return rc;
-  return etde::io::RunReportingErrors("etde-pose", [&] { return RunPose(options); });
+  return etde::io::RunReportingErrors("etde-pose", [&] { return RunPose(options, stage_log); });
 }

@@ -141,16 +141,16 @@ int RunTether(const CommonOptions& common, const TetherOptions& o) {
     std::fprintf(
         stderr,
         "etde-tether: reports relayed=%llu dropped=%llu max_write_ms=%.3f; features relayed=%llu "
-        "dropped=%llu; health relayed=%llu dropped=%llu; preview relayed=%llu dropped=%llu; "
-        "report writer: %s\n",
+        "dropped=%llu max_write_ms=%.3f; health relayed=%llu dropped=%llu max_write_ms=%.3f; "
+        "preview relayed=%llu dropped=%llu max_write_ms=%.3f; report writer: %s\n",
         static_cast<unsigned long long>(reports.relayed),
         static_cast<unsigned long long>(reports.dropped), reports.max_write_s * 1e3,
         static_cast<unsigned long long>(features.relayed),
-        static_cast<unsigned long long>(features.dropped),
+        static_cast<unsigned long long>(features.dropped), features.max_write_s * 1e3,
         static_cast<unsigned long long>(healths.relayed),
-        static_cast<unsigned long long>(healths.dropped),
+        static_cast<unsigned long long>(healths.dropped), healths.max_write_s * 1e3,
         static_cast<unsigned long long>(previews.relayed),
-        static_cast<unsigned long long>(previews.dropped),
+        static_cast<unsigned long long>(previews.dropped), previews.max_write_s * 1e3,
         FormatWriterStats(ReadWriterStats(reports.out)).c_str());
   }
   dds_delete(tether_domain);

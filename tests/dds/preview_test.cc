@@ -5,13 +5,20 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
+#include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "etde/dds/clock.h"
+#include "etde/dds/participant.h"
+#include "etde/dds/qos.h"
 #include "etde/offline/report_json.h"
+#include "etde_msgs.h"
 #include "harness.h"
 
 namespace etde::dds::test {
@@ -143,6 +150,82 @@ TEST(DdsPreview, MonitorReportsEveryGapInTheReportStream) {
   EXPECT_EQ(reported, absent) << "every missing frame in exactly one missed_reports event";
   EXPECT_EQ(total, absent.size());
   std::printf("missed %zu reports while ETDE was away, all in the events log\n", absent.size());
+}
+
+// What one writer's dds_write calls took while the surface was stopped.
+struct WriteTimes {
+  int writes = 0, timeouts = 0;
+  double max_ms = 0;
+  void Write(dds_entity_t writer, const etde_msg_PreviewCloud& sample) {
+    const std::int64_t t0 = MonotonicNs();
+    const dds_return_t rc = dds_write(writer, &sample);
+    max_ms = std::max(max_ms, static_cast<double>(MonotonicNs() - t0) * 1e-6);
+    ++writes;
+    if (rc == DDS_RETCODE_TIMEOUT) ++timeouts;
+  }
+};
+
+// qos.h's claim for etde/preview, tested: a surface that stops acknowledging never throttles
+// the keep-last writer. The surface (etde-monitor) is stopped with SIGSTOP -- its receive thread
+// sends no ACKNACK -- for 1.5 s (below the profile's 2 s lease, so it stays matched) while this
+// process writes 48 kB previews at 30 Hz through two writers on etde/preview that differ only
+// in history: etde's (MakeQos: keep-last 1) and a keep-all control, whose unacknowledged bytes
+// pass Cyclone's WHC high-water mark (WhcHigh, 500 kB) after ~11 samples: the control must be
+// throttled (a write blocks for max_blocking_time, 100 ms, and fails with TIMEOUT), which shows
+// the acknowledgements did stop; etde's writer never is (Cyclone gives every keep-last writer
+// an unbounded mark: it drops the oldest unacknowledged sample instead of waiting).
+TEST(DdsPreview, AStoppedSurfaceNeverThrottlesThePreviewWriter) {
+  TestDomain domain("DdsPreview.AStoppedSurfaceNeverThrottlesThePreviewWriter");
+  const std::string dir = TempDir("dds_preview_writer");
+  Participant participant(domain.domain, 0.1);
+  const dds_entity_t preview = participant.CreateWriter(Topic::kPreview);
+  dds_qos_t* qos = MakeQos(Topic::kPreview, 0.1);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+  const dds_entity_t deep =
+      dds_create_writer(participant.handle(), participant.TopicOf(Topic::kPreview), qos, nullptr);
+  dds_delete_qos(qos);
+  ASSERT_GT(deep, 0);
+  ProcessGroup procs;
+  const pid_t monitor = procs.Start(
+      "etde-monitor", {"--plain", "--preview", dir + "/preview.jsonl"}, dir + "/monitor.log");
+  ASSERT_TRUE(WaitForReaders(preview, 1, 20.0) && WaitForReaders(deep, 1, 20.0))
+      << "the monitor's preview reader did not match; logs in " << dir;
+
+  std::vector<float> points(4 * 3000);
+  for (std::size_t i = 0; i < points.size(); ++i) points[i] = static_cast<float>(i % 97) * 0.01f;
+  etde_msg_PreviewCloud sample{};
+  sample.xyzi._buffer = points.data();
+  sample.xyzi._length = sample.xyzi._maximum = static_cast<std::uint32_t>(points.size());
+  sample.xyzi._release = false;
+  sample.band_points = 3000;
+  sample.stride = 1;
+  const auto write_for = [&](double seconds, WriteTimes& ours, WriteTimes& control) {
+    const std::int64_t until = MonotonicNs() + static_cast<std::int64_t>(seconds * 1e9);
+    for (std::int64_t next = MonotonicNs(); next < until; next += 33333333) {
+      SleepUntilMonotonicNs(std::max(next, MonotonicNs()));
+      ++sample.frame_index;
+      sample.publish_ns = RealtimeNs();
+      ours.Write(preview, sample);
+      control.Write(deep, sample);
+    }
+  };
+  WriteTimes warm_ours, warm_control, ours, control;
+  write_for(1.0, warm_ours, warm_control);  // acknowledged as they go
+  procs.Kill(monitor, SIGSTOP);
+  write_for(1.5, ours, control);
+  procs.Kill(monitor, SIGCONT);
+  procs.StopAll();
+  std::printf(
+      "surface stopped 1.5 s: keep-last 1 (etde/preview) %d writes, max %.2f ms, %d timed out; "
+      "keep-all control %d writes, max %.2f ms, %d timed out (acknowledged before: max %.2f "
+      "/ %.2f ms)\n",
+      ours.writes, ours.max_ms, ours.timeouts, control.writes, control.max_ms, control.timeouts,
+      warm_ours.max_ms, warm_control.max_ms);
+  EXPECT_GE(control.timeouts, 1) << "the control was never throttled: the ACKs did not stop";
+  EXPECT_EQ(ours.timeouts, 0) << "the keep-last 1 preview writer was throttled";
+  // A throttled write takes max_blocking_time (100 ms); an unthrottled 48 kB write is far
+  // below half of it even on a loaded machine.
+  EXPECT_LT(ours.max_ms, 50.0) << "a preview write blocked";
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 #include <functional>
 #include <sstream>
 
+#include "etde/dds/clock.h"
+
 namespace etde::dds::test {
 
 Lab::Lab(const std::string& tag, const std::string& dir)
@@ -40,22 +42,32 @@ Lab::~Lab() {
   if (up_) Command("down");
 }
 
+int Lab::Run(const std::string& what, const std::string& cmd) {
+  Action a{RealtimeNs(), 0, what};
+  const int rc = std::system(cmd.c_str());
+  a.end_ns = RealtimeNs();
+  actions_.push_back(a);
+  return rc;
+}
+
 bool Lab::Command(const std::string& args) {
-  const std::string cmd = SourceDir() + "/deploy/netns-lab --prefix " + prefix_ + " " + args +
-                          " >>" + dir_ + "/lab.log 2>&1";
-  return std::system(cmd.c_str()) == 0;
+  return Run(args, SourceDir() + "/deploy/netns-lab --prefix " + prefix_ + " " + args + " >>" +
+                       dir_ + "/lab.log 2>&1") == 0;
 }
 
 bool Lab::SetLink(const std::string& iface, bool up) {
-  const std::string cmd = "ip -n " + Ns("pig-main") + " link set " + iface + (up ? " up" : " down");
-  return std::system(cmd.c_str()) == 0;
+  return Run(std::string("ip link set ") + iface + (up ? " up" : " down"),
+             "ip -n " + Ns("pig-main") + " link set " + iface + (up ? " up" : " down")) == 0;
 }
 
 LinkBytes Lab::Bytes(const std::string& host, const std::string& iface) {
   int rc = 0;
+  Action a{RealtimeNs(), 0, "bytes " + host + " " + iface};
   const auto lines = RunAndCapture(
       SourceDir() + "/deploy/netns-lab --prefix " + prefix_ + " bytes " + host + " " + iface,
       dir_ + "/bytes.log", &rc);
+  a.end_ns = RealtimeNs();
+  actions_.push_back(a);
   LinkBytes b;
   if (rc == 0 && !lines.empty()) {
     std::istringstream in(lines[0]);

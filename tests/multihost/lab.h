@@ -43,11 +43,21 @@ class Lab {
   // namespace, running processes of `pids`), empty when nothing.
   std::string DownAndCheck(const std::vector<pid_t>& pids);
 
+  // Every command the lab ran for the test (netns-lab, ip link), with CLOCK_REALTIME start and
+  // end: what a latency spike is compared against.
+  struct Action {
+    std::int64_t start_ns = 0, end_ns = 0;
+    std::string what;
+  };
+  const std::vector<Action>& actions() const { return actions_; }
+
  private:
   std::string prefix_;
   std::string dir_;
   std::string error_;
   bool up_ = false;
+  std::vector<Action> actions_;
+  int Run(const std::string& what, const std::string& cmd);
 };
 
 // Lines of a JSON Lines file written by another process (complete lines only).

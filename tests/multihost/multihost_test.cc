@@ -71,10 +71,12 @@ struct Boards {
     pids.push_back(pid);
     return pid;
   }
+  std::vector<std::string> pose_args;  // e.g. --stage-log FILE
+
   void StartWorkers() {
     Start("pig-aux", "onboard", "etde-elbow", {}, "elbow.log");
     Start("pig-aux", "onboard", "etde-tee", {}, "tee.log");
-    Start("pig-main", "onboard", "etde-pose", {}, "pose.log");
+    Start("pig-main", "onboard", "etde-pose", pose_args, "pose.log");
   }
   void StartTether() {
     Start(
@@ -90,6 +92,12 @@ struct Boards {
          dir + "/" + name + "_events.jsonl", "--preview", dir + "/" + name + "_preview.jsonl"},
         name + "_monitor.log");
   }
+  // The boards and the surface station: EDE, TDE, ETDE, the tether relay and the surface's
+  // monitor ("surface"), with `onboard_record` also a monitor in pig-main ("pigmain", the
+  // on-board record). Waits up to `timeout_s` until the surface has seen every on-board
+  // component's health (discovery crossed both links; the on-board record's too), then 1 s for
+  // the report endpoints to match. Returns whether they all came up.
+  bool StartAndWaitForSurface(double timeout_s, bool onboard_record = false);
 };
 
 // The components whose health the monitor `name` has seen (its events log).
@@ -111,6 +119,21 @@ bool SawAll(const std::string& dir, const std::string& name,
     if (!seen.count(c)) return false;
   }
   return true;
+}
+
+bool Boards::StartAndWaitForSurface(double timeout_s, bool onboard_record) {
+  StartWorkers();
+  StartTether();
+  if (onboard_record) StartMonitor("pig-main", "onboard", "pigmain");
+  StartMonitor("surface", "tether", "surface");
+  const bool up = WaitFor(
+      [&] {
+        return SawAll(dir, "surface", {"pose", "elbow", "tee", "tether"}) &&
+               (!onboard_record || SawAll(dir, "pigmain", {"pose", "elbow", "tee"}));
+      },
+      timeout_s);
+  Sleep(1.0);  // let the relay's and the monitors' report endpoints match
+  return up;
 }
 
 std::vector<json> Reports(const std::string& dir, const std::string& name) {
@@ -154,18 +177,9 @@ TEST(Multihost, AcrossBoardsEqualsOffline) {
     Lab lab("mha", dir);
     ASSERT_EQ(lab.error(), "");
     ProcessGroup procs;
-    Boards boards{lab, procs, dir, {}, {}, {}};
-    boards.StartWorkers();
-    boards.StartTether();
-    boards.StartMonitor("surface", "tether", "surface");
-    // The surface sees every on-board component's health: discovery crossed both links.
-    ASSERT_TRUE(WaitFor(
-        [&] {
-          return SawAll(dir, "surface", {"pose", "elbow", "tee", "tether"});
-        },
-        30.0))
+    Boards boards{lab, procs, dir, {}, {}, {}, {}};
+    ASSERT_TRUE(boards.StartAndWaitForSurface(30.0))
         << "the surface monitor did not see every component; logs in " << dir;
-    Sleep(1.0);  // let the relay's and the monitor's report endpoints match
     const LinkBytes onboard0 = lab.Bytes("pig-main", "onboard0");
     const LinkBytes tether0 = lab.Bytes("pig-main", "tether0");
     const pid_t camera =
@@ -274,7 +288,7 @@ TEST(Multihost, OnboardLinkLostDegradesThenRecovers) {
   Lab lab("mhc", dir);
   ASSERT_EQ(lab.error(), "");
   ProcessGroup procs;
-  Boards boards{lab, procs, dir, {}, {}, {}};
+  Boards boards{lab, procs, dir, {}, {}, {}, {}};
   boards.StartWorkers();
   boards.StartMonitor("pig-main", "onboard", "pigmain");
   ASSERT_TRUE(WaitFor(
@@ -356,8 +370,49 @@ double P99Latency(const std::vector<json>& reports) {
   return Percentile(v, 0.99);
 }
 
+// Where one on-board report's camera->report time went: etde-pose --stage-log (camera publish,
+// frame taken, work items sent, EDE/TDE results taken, report published) joined with the
+// pig-main monitor's receipt, in ms per stage; and the lab command nearest to the frame.
+struct Stages {
+  double hop = NAN, pose = NAN, results = NAN, assemble = NAN, to_monitor = NAN;
+};
+
+Stages BreakDown(const json& report, const json& stage) {
+  Stages s;
+  const auto ms = [](std::int64_t a, std::int64_t b) { return static_cast<double>(b - a) * 1e-6; };
+  const auto at = [&](const char* key) { return stage[key].get<std::int64_t>(); };
+  const std::int64_t publish = at("publish_ns"), taken = at("taken_ns"), work = at("work_ns"),
+                     report_ns = at("report_ns");
+  const std::int64_t results = std::max(at("elbow_ns"), at("tee_ns"));
+  s.hop = ms(publish, taken);
+  s.pose = ms(taken, work);
+  s.results = ms(work, results);
+  s.assemble = ms(results, report_ns);
+  s.to_monitor = ms(report_ns, report["received_ns"].get<std::int64_t>());
+  return s;
+}
+
+// ms from the nearest lab command's [start, end] to [from_ns, to_ns] (0: they overlap).
+double NearestAction(const std::vector<Lab::Action>& actions, std::int64_t from_ns,
+                     std::int64_t to_ns, std::string* what) {
+  double best = INFINITY;
+  for (const Lab::Action& a : actions) {
+    const std::int64_t gap = a.end_ns < from_ns   ? from_ns - a.end_ns
+                             : a.start_ns > to_ns ? a.start_ns - to_ns
+                                                  : 0;
+    const double gap_ms = static_cast<double>(gap) * 1e-6;
+    if (gap_ms < best) {
+      best = gap_ms;
+      *what = a.what;
+    }
+  }
+  return best;
+}
+
 // The tether capped at 2 Mbit/s and dropping 5 %, then cut for 5 s: the on-board loop does not
-// notice. Clean and impaired windows alternate, so the machine's load hits both alike.
+// notice. Clean and impaired windows of equal length alternate in ABBA order (the cut paired
+// with a clean window as long), so the machine's load and the lab's own commands hit both alike;
+// the camera->report p99 of each side is over the same time and about as many reports.
 TEST(Multihost, TetherCannotStallThePig) {
   const std::string dir = TempDir("multihost_tether");
   Lab lab("mhb", dir);
@@ -365,19 +420,8 @@ TEST(Multihost, TetherCannotStallThePig) {
   ProcessGroup procs;
   // 10 Hz (config/etde.yaml): EDE and TDE have 100 ms per item, so a degraded report would be
   // the tether's doing, not the shared machine's load (the bench measures 30 Hz).
-  Boards boards{lab, procs, dir, {}, {}, {}};
-  boards.StartWorkers();
-  boards.StartTether();
-  boards.StartMonitor("pig-main", "onboard", "pigmain");  // the on-board record
-  boards.StartMonitor("surface", "tether", "surface");
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        return SawAll(dir, "pigmain", {"pose", "elbow", "tee"}) &&
-               SawAll(dir, "surface", {"pose", "elbow", "tee", "tether"});
-      },
-      30.0))
-      << "logs in " << dir;
-  Sleep(1.0);
+  Boards boards{lab, procs, dir, {}, {}, {}, {"--stage-log", dir + "/pose_stages.jsonl"}};
+  ASSERT_TRUE(boards.StartAndWaitForSurface(30.0, /*onboard_record=*/true)) << "logs in " << dir;
   boards.Start("pig-main", "onboard", "etde-camera", LiveCamera("10"), "camera.log");
   ASSERT_TRUE(WaitFor([&] { return CountComplete(Reports(dir, "pigmain")) >= 20; }, 30.0))
       << "no complete reports; logs in " << dir;
@@ -387,17 +431,19 @@ TEST(Multihost, TetherCannotStallThePig) {
     bool impaired;
     std::int64_t from = 0, to = 0;
     LinkBytes tether0_from{}, tether0_to{};
+    bool cut = false;
   };
   std::vector<Window> windows;
-  // 2 x 10 windows of 3 s: ~300 reports each side, so each p99 rests on a few samples.
+  const auto impair = [&](bool on) {
+    return on ? lab.Command("tether cap 2000") && lab.Command("tether loss 5")
+              : lab.Command("tether clear");
+  };
+  constexpr int kPairs = 12;
   constexpr double kWindowS = 3.0;
-  for (int i = 0; i < 20; ++i) {
-    Window w{i % 2 == 1};
-    if (w.impaired) {
-      ASSERT_TRUE(lab.Command("tether cap 2000") && lab.Command("tether loss 5"));
-    } else {
-      ASSERT_TRUE(lab.Command("tether clear"));
-    }
+  for (int i = 0; i < 2 * kPairs; ++i) {
+    // ABBA: clean, impaired, impaired, clean, clean, ...
+    Window w{((i + 1) / 2) % 2 == 1};
+    ASSERT_TRUE(impair(w.impaired));
     w.tether0_from = lab.Bytes("pig-main", "tether0");
     w.from = RealtimeNs();
     Sleep(kWindowS);
@@ -405,25 +451,30 @@ TEST(Multihost, TetherCannotStallThePig) {
     w.tether0_to = lab.Bytes("pig-main", "tether0");
     windows.push_back(w);
   }
-  // Capped and lossy, then cut for 5 s.
-  ASSERT_TRUE(lab.Command("tether cap 2000") && lab.Command("tether loss 5"));
+  // Capped and lossy, then cut for 5 s, restored, and 2 s for the surface to get reports again
+  // (all of it impaired); then a clean window as long.
+  constexpr double kCutS = 5.0, kBackS = 2.0;
+  ASSERT_TRUE(impair(true));
   Window cut{true};
+  cut.cut = true;
   cut.from = RealtimeNs();
   ASSERT_TRUE(lab.SetLink("tether0", false));
-  Sleep(5.0);
+  Sleep(kCutS);
   const std::int64_t t_restore = RealtimeNs();
   ASSERT_TRUE(lab.SetLink("tether0", true));
+  WaitFor([&] { return !Between(Reports(dir, "surface"), t_restore, INT64_MAX).empty(); }, kBackS);
+  Sleep(std::max(0.0, kBackS - static_cast<double>(RealtimeNs() - t_restore) * 1e-9));
   cut.to = RealtimeNs();
-  const bool surface_back = WaitFor(
-      [&] { return !Between(Reports(dir, "surface"), t_restore, INT64_MAX).empty(); }, 10.0);
-  // An unimpaired window after the cut, for the comparison.
-  ASSERT_TRUE(lab.Command("tether clear"));
+  ASSERT_TRUE(impair(false));
   Window last{false};
   last.from = RealtimeNs();
-  Sleep(kWindowS);
+  Sleep(static_cast<double>(cut.to - cut.from) * 1e-9);
   last.to = RealtimeNs();
   windows.push_back(cut);
   windows.push_back(last);
+  // Whether the surface got reports after the cut, given a while longer than 2 s if need be.
+  const bool surface_back =
+      WaitFor([&] { return !Between(Reports(dir, "surface"), t_restore, INT64_MAX).empty(); }, 8.0);
   procs.StopAll();
   EXPECT_EQ(lab.DownAndCheck(boards.pids), "");
 
@@ -450,22 +501,53 @@ TEST(Multihost, TetherCannotStallThePig) {
                 static_cast<double>(w.tether0_to.tx - w.tether0_from.tx) / kWindowS,
                 Between(Reports(dir, "surface"), w.from, w.to).size());
   }
-  EXPECT_EQ(degraded, 0u);
-  EXPECT_GT(clean.size(), 250u);
-  EXPECT_GT(impaired.size(), 250u);
-  // The p99 comparison is a timing, asserted only on request (ETDE_MULTIHOST_TIMING=1), always
-  // printed and recorded. On this 2-core VM a few reports in ~330 take 8-18 ms, which decides a
-  // p99: three runs gave ratios 12.96, 0.19 (the spikes in clean windows) and 12.47. Whether
-  // the spikes in impaired windows come from the cut itself is not yet diagnosed (issue 10).
-  RecordProperty("p99_ratio_impaired_over_clean", std::to_string(p99_impaired / p99_clean));
-  if (const char* timing = std::getenv("ETDE_MULTIHOST_TIMING");
-      timing && std::string(timing) == "1") {
-    EXPECT_LE(p99_impaired, 1.5 * p99_clean);
+  // The tail, stage by stage, and how near each slow report was to one of the lab's commands
+  // (nft rules, ip link, the byte counters), against how near every report was.
+  std::map<std::uint64_t, json> stages;
+  for (const auto& line : ReadLines(dir + "/pose_stages.jsonl")) {
+    const json j = json::parse(line);
+    stages[j["frame"].get<std::uint64_t>()] = j;
   }
+  const double tail_ms = std::min(p99_clean, p99_impaired);
+  std::size_t near_all = 0, all = 0, near_tail = 0, tail = 0;
+  std::printf(
+      "  slowest on-board reports (>= %.2f ms): window, latency = frame hop + ETDE + EDE/TDE + "
+      "fuse + report hop (ms), nearest lab command\n",
+      tail_ms);
+  for (const Window& w : windows) {
+    for (const auto& r : Between(onboard, w.from, w.to)) {
+      const auto st = stages.find(r["frame"].get<std::uint64_t>());
+      if (st == stages.end()) continue;
+      std::string what;
+      const double near = NearestAction(lab.actions(), st->second["publish_ns"].get<std::int64_t>(),
+                                        r["received_ns"].get<std::int64_t>(), &what);
+      ++all;
+      near_all += near < 100.0;
+      const double latency = r["latency_ms"].get<double>();
+      if (latency < tail_ms) continue;
+      ++tail;
+      near_tail += near < 100.0;
+      const Stages s = BreakDown(r, st->second);
+      std::printf("    %s frame %llu: %.2f = %.2f + %.2f + %.2f + %.2f + %.2f; %.0f ms from '%s'\n",
+                  w.cut        ? "cut     "
+                  : w.impaired ? "impaired"
+                               : "clean   ",
+                  static_cast<unsigned long long>(r["frame"].get<std::uint64_t>()), latency, s.hop,
+                  s.pose, s.results, s.assemble, s.to_monitor, near, what.c_str());
+    }
+  }
+  std::printf(
+      "  within 100 ms of a lab command: %zu of %zu slowest reports, %zu of %zu reports in all\n",
+      near_tail, tail, near_all, all);
+  EXPECT_EQ(degraded, 0u);
+  EXPECT_GT(clean.size(), 350u);
+  EXPECT_GT(impaired.size(), 350u);
+  RecordProperty("p99_ratio_impaired_over_clean", std::to_string(p99_impaired / p99_clean));
+  EXPECT_LE(p99_impaired, 1.5 * p99_clean);
   // The surface got reports through the impaired tether, and again soon after the cut.
   std::size_t surface_impaired = 0;
   for (const Window& w : windows) {
-    if (w.impaired && w.to != cut.to) {
+    if (w.impaired && !w.cut) {
       surface_impaired += Between(Reports(dir, "surface"), w.from, w.to).size();
     }
   }
@@ -535,21 +617,14 @@ TEST(Multihost, SecuredAcrossBoardsNoPlaintextOnTheTether) {
     Lab lab("mhs", dir);
     ASSERT_EQ(lab.error(), "");
     ProcessGroup procs;
-    Boards boards{lab, procs, dir, {}, {}, pki};
+    Boards boards{lab, procs, dir, {}, {}, pki, {}};
     PacketCapture tether(lab.Ns("surface"), "tether0");
     PacketCapture onboard(lab.Ns("pig-aux"), "onboard0");
     ASSERT_EQ(tether.error(), "");
     ASSERT_EQ(onboard.error(), "");
-    boards.StartWorkers();
-    boards.StartTether();
-    boards.StartMonitor("surface", "tether", "surface");
-    ASSERT_TRUE(WaitFor(
-        [&] {
-          return SawAll(dir, "surface", {"pose", "elbow", "tee", "tether"});
-        },
-        40.0))
+    ASSERT_TRUE(boards.StartAndWaitForSurface(40.0))
         << "the secured surface monitor did not see every component; logs in " << dir;
-    Sleep(3.0);  // authentication handshakes, then the report endpoints match
+    Sleep(2.0);  // authentication handshakes, then the report endpoints match
     const pid_t camera =
         boards.Start("pig-main", "onboard", "etde-camera",
                      {"--recording", ref.recording, "--wait-readers", "1"}, "camera.log");

@@ -10,7 +10,10 @@
 //      profile, rate and scheduling, in the same run, both summarised with ddsperf's own
 //      per-second statistic (SummarizeHop);
 //   3. with --multihost, instead of 2: the pipeline across deploy/netns-lab's namespaces
-//      (RunMultihost), against the loopback run of 1, and the tether's bytes per second.
+//      (RunMultihost), against the loopback run of 1, the tether's bytes per second, and the
+//      on-board latency while the tether is clean vs capped, lossy or cut (same run); with
+//      --security MODE... also the whole pipeline secured in each mode, on loopback and across
+//      the namespaces, then the security table of the hops (below), all in one invocation.
 // --sched (default fifo:20, as deploy/etde@.service) applies to this process before any
 // participant exists, so every component, the pong and ddsperf inherit it.
 // Prints Markdown tables on stdout; progress on stderr.
@@ -590,11 +593,17 @@ HopStats RunDdsperf(int domain, double rate, int seconds, const std::string& log
 // --multihost: the same pipeline split over deploy/netns-lab's namespaces with the profiles
 // etde-deploy makes from deploy/lab/hosts.yaml (pig-main: camera, pose, tether relay; pig-aux:
 // elbow, tee; surface: monitor), measured by an etde-monitor in pig-main (on-board reports) and
-// one on the surface (through the relay and the tether), with the tether's bytes per second.
+// one on the surface (through the relay and the tether), with the tether's bytes per second;
+// or, for the secured comparison, every component on loopback with one monitor. With `pki`
+// every process runs under its own identity of that PKI (make-pki.sh; the monitors under
+// "monitor"). With `impair` the tether alternates clean and impaired 3 s windows (capped at
+// 2 Mbit/s and dropping 5 %, ABBA order) and is cut for 5 s once, and the on-board latencies
+// are also summarised per kind of window.
 struct MultihostResult {
   double rate = 0;
   std::uint64_t frames = 0, onboard_reports = 0, surface_reports = 0, degraded = 0;
   Percentiles onboard_ms, surface_ms;
+  Percentiles clean_ms, impaired_ms;  // with `impair`: on-board, by the tether's state
   double tether_tx_bytes_s = 0, tether_rx_bytes_s = 0, onboard_tx_bytes_s = 0;
   std::string load;
   std::string error;
@@ -640,74 +649,117 @@ class BenchLab {
   bool up_ = false;
 };
 
-// camera -> report latencies (ms) of a monitor's --reports file, past `warmup` frames.
+// camera -> report latencies (ms) of a monitor's --reports file, past `warmup` frames; with
+// `windows` ([from, to) CLOCK_REALTIME ns of receipt, impaired or not) also per kind of window.
+struct TetherWindow {
+  std::int64_t from = 0, to = 0;
+  bool impaired = false;
+};
 Percentiles MonitorLatencies(const std::string& path, std::uint64_t warmup, std::uint64_t* n,
-                             std::uint64_t* degraded) {
+                             std::uint64_t* degraded, const std::vector<TetherWindow>& windows = {},
+                             Percentiles* clean = nullptr, Percentiles* impaired = nullptr) {
   std::ifstream in(path);
   std::string line;
-  std::vector<double> v;
-  const std::regex frame_re(R"("frame":([0-9]+))"), lat_re(R"("latency_ms":([-0-9.e+]+))");
+  std::vector<double> v, v_clean, v_impaired;
+  const std::regex frame_re(R"("frame":([0-9]+))"), lat_re(R"("latency_ms":([-0-9.e+]+))"),
+      rx_re(R"("received_ns":([0-9]+))");
   while (std::getline(in, line)) {
-    std::smatch f, l;
+    std::smatch f, l, rx;
     if (!std::regex_search(line, f, frame_re) || !std::regex_search(line, l, lat_re)) continue;
     ++*n;
     if (std::stoull(f[1]) < warmup) continue;
     if (degraded != nullptr) *degraded += line.find("\"degraded\":true") != std::string::npos;
-    v.push_back(std::stod(l[1]));
+    const double ms = std::stod(l[1]);
+    v.push_back(ms);
+    if (windows.empty() || !std::regex_search(line, rx, rx_re)) continue;
+    const std::int64_t t = std::stoll(rx[1]);
+    for (const TetherWindow& w : windows) {
+      if (t >= w.from && t < w.to) (w.impaired ? v_impaired : v_clean).push_back(ms);
+    }
   }
+  if (clean != nullptr) *clean = Summarize(v_clean);
+  if (impaired != nullptr) *impaired = Summarize(v_impaired);
   return Summarize(v);
 }
 
 MultihostResult RunMultihost(int domain, double rate, std::uint64_t frames, double warmup_s,
-                             const std::string& logs, const std::string& scenario) {
+                             const std::string& logs, const std::string& scenario, bool namespaces,
+                             const std::string& pki, bool impair, const std::string& loopback_uri) {
   MultihostResult res;
   res.rate = rate;
   res.frames = frames;
-  if (geteuid() != 0) {
+  if (namespaces && geteuid() != 0) {
     res.error = "--multihost needs root (network namespaces)";
     return res;
   }
   const std::string profiles = logs + "/profiles";
-  if (std::system((g_bin_dir + "/etde-deploy " + ETDE_SOURCE_DIR + "/deploy/lab/hosts.yaml --out " +
+  if (namespaces &&
+      std::system((g_bin_dir + "/etde-deploy " + ETDE_SOURCE_DIR + "/deploy/lab/hosts.yaml --out " +
                    profiles + " >" + logs + "/deploy.log 2>&1")
                       .c_str()) != 0) {
     res.error = "etde-deploy failed, see " + logs + "/deploy.log";
     return res;
   }
-  BenchLab lab(logs);
-  if (!lab.up()) {
-    res.error = "netns-lab up failed, see " + logs + "/lab.log";
-    return res;
+  std::unique_ptr<BenchLab> lab;
+  if (namespaces) {
+    lab = std::make_unique<BenchLab>(logs);
+    if (!lab->up()) {
+      res.error = "netns-lab up failed, see " + logs + "/lab.log";
+      return res;
+    }
   }
   const int tether_domain = domain == 230 ? 229 : domain + 1;
   const std::string rate_set = "camera.rate_hz=" + std::to_string(rate);
+  const std::string tag = std::string(namespaces ? "mh" : "lo") + (pki.empty() ? "" : "-sec");
+  // The identity of a component: its name without "etde-" (make-pki.sh's identities).
+  const auto security = [&](const std::string& exe) {
+    return pki.empty() ? std::string()
+                       : ",file://" + pki + "/" + exe.substr(5) + "/cyclonedds-security.xml";
+  };
   std::vector<Child> children;
   // Each child through `ip netns exec` (it execs the command: the pid and group are the
-  // component's, and it inherits our scheduling).
+  // component's, and it inherits our scheduling), or directly on loopback.
   const auto start = [&](const std::string& host, const std::string& network,
                          const std::string& exe, std::vector<std::string> args) {
     const int d = network == "tether" ? tether_domain : domain;
-    std::vector<std::string> argv = {
-        "netns",           "exec",  lab.Ns(host), g_bin_dir + "/" + exe, "--domain",
-        std::to_string(d), "--set", rate_set};
+    std::vector<std::string> argv = {g_bin_dir + "/" + exe, "--domain", std::to_string(d), "--set",
+                                     rate_set};
     argv.insert(argv.end(), args.begin(), args.end());
-    children.push_back(
-        Spawn("/usr/sbin/ip", argv, logs + "/mh-" + host + "-" + exe + ".log",
-              {"CYCLONEDDS_URI=file://" + profiles + "/" + host + "-" + network + ".xml"}));
+    const std::string uri =
+        (namespaces ? "file://" + profiles + "/" + host + "-" + network + ".xml" : loopback_uri) +
+        security(exe);
+    const std::string log = logs + "/" + tag + "-" + host + "-" + exe + ".log";
+    if (namespaces) {
+      argv.insert(argv.begin(), {"netns", "exec", lab->Ns(host)});
+      children.push_back(Spawn("/usr/sbin/ip", argv, log, {"CYCLONEDDS_URI=" + uri}));
+    } else {
+      const std::string path = argv.front();
+      argv.erase(argv.begin());
+      children.push_back(Spawn(path, argv, log, {"CYCLONEDDS_URI=" + uri}));
+    }
   };
-  const std::string onboard_json = logs + "/mh-onboard-reports.jsonl";
-  const std::string surface_json = logs + "/mh-surface-reports.jsonl";
+  const std::string onboard_json = logs + "/" + tag + "-onboard-reports.jsonl";
+  const std::string surface_json = logs + "/" + tag + "-surface-reports.jsonl";
   start("pig-aux", "onboard", "etde-elbow", {});
   start("pig-aux", "onboard", "etde-tee", {});
   start("pig-main", "onboard", "etde-pose", {});
-  start("pig-main", "onboard", "etde-tether",
-        {"--tether-config", profiles + "/pig-main-tether.xml", "--tether-domain",
-         std::to_string(tether_domain)});
+  if (namespaces) {
+    start(
+        "pig-main", "onboard", "etde-tether",
+        {"--tether-config", "file://" + profiles + "/pig-main-tether.xml" + security("etde-tether"),
+         "--tether-domain", std::to_string(tether_domain)});
+  }
   start("pig-main", "onboard", "etde-monitor", {"--plain", "--reports", onboard_json});
-  start("surface", "tether", "etde-monitor", {"--plain", "--reports", surface_json});
-  std::this_thread::sleep_for(std::chrono::milliseconds(4000));  // discovery over both links
-  const std::uint64_t tx0 = lab.Bytes("tether0", true), rx0 = lab.Bytes("tether0", false);
-  const std::uint64_t ob0 = lab.Bytes("onboard0", true);
+  if (namespaces) {
+    start("surface", "tether", "etde-monitor", {"--plain", "--reports", surface_json});
+  }
+  // Discovery over both links (and, secured, the authentication handshakes).
+  std::this_thread::sleep_for(std::chrono::milliseconds(pki.empty() ? 4000 : 7000));
+  const auto bytes = [&](const char* iface, bool tx) {
+    return namespaces ? lab->Bytes(iface, tx) : 0;
+  };
+  const std::uint64_t tx0 = bytes("tether0", true), rx0 = bytes("tether0", false);
+  const std::uint64_t ob0 = bytes("onboard0", true);
   MachineLoad load;
   const std::int64_t t0 = MonotonicNs();
   start("pig-main", "onboard", "etde-camera",
@@ -716,15 +768,58 @@ MultihostResult RunMultihost(int domain, double rate, std::uint64_t frames, doub
   Child camera = children.back();
   int status = 0;
   const double budget_s = static_cast<double>(frames) / rate + 120.0;
+  // The tether's windows (with `impair`): from when the first report can arrive, 3 s each,
+  // clean, impaired, impaired, clean, ...; the cut once in the middle, paired with a clean
+  // window as long.
+  std::vector<TetherWindow> windows;
+  const double run_s = static_cast<double>(frames) / rate;
+  const int n_windows = impair ? 2 * std::max(1, static_cast<int>((run_s - 12.0) / 6.0)) : 0;
+  int window = 0;
+  bool cut_done = false;
+  std::int64_t window_end = 0;
   while (waitpid(camera.pid, &status, WNOHANG) == 0 &&
          static_cast<double>(MonotonicNs() - t0) * 1e-9 < budget_s && !StopRequested()) {
     load.Sample();
-    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    if (impair && window < n_windows && std::ifstream(onboard_json).peek() != EOF &&
+        MonotonicNs() >= window_end) {
+      if (!windows.empty()) windows.back().to = RealtimeNs();
+      if (!cut_done && window >= n_windows / 2 && window % 2 == 0) {
+        // Capped and lossy, then cut for 5 s: impaired; then 5 s clean.
+        lab->Lab("tether cap 2000");
+        lab->Lab("tether loss 5");
+        TetherWindow w{RealtimeNs(), 0, true};
+        lab->Lab("tether cut");
+        std::this_thread::sleep_for(std::chrono::milliseconds(5000));
+        lab->Lab("tether restore");
+        w.to = RealtimeNs();
+        windows.push_back(w);
+        lab->Lab("tether clear");
+        TetherWindow c{RealtimeNs(), 0, false};
+        std::this_thread::sleep_for(std::chrono::milliseconds(5000));
+        c.to = RealtimeNs();
+        windows.push_back(c);
+        cut_done = true;
+        continue;
+      }
+      const bool impaired = ((window + 1) / 2) % 2 == 1;
+      if (impaired) {
+        lab->Lab("tether cap 2000");
+        lab->Lab("tether loss 5");
+      } else {
+        lab->Lab("tether clear");
+      }
+      windows.push_back({RealtimeNs(), INT64_MAX, impaired});
+      window_end = MonotonicNs() + 3000000000LL;
+      ++window;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(impair ? 100 : 1000));
   }
+  if (!windows.empty() && windows.back().to == INT64_MAX) windows.back().to = RealtimeNs();
+  if (impair) lab->Lab("tether clear");
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // the last reports
   const double wall = static_cast<double>(MonotonicNs() - t0) * 1e-9;
-  const std::uint64_t tx1 = lab.Bytes("tether0", true), rx1 = lab.Bytes("tether0", false);
-  const std::uint64_t ob1 = lab.Bytes("onboard0", true);
+  const std::uint64_t tx1 = bytes("tether0", true), rx1 = bytes("tether0", false);
+  const std::uint64_t ob1 = bytes("onboard0", true);
   for (auto& c : children) {
     if (c.pid == camera.pid) c.pid = -1;  // reaped above (or still running: stopped below)
   }
@@ -737,8 +832,11 @@ MultihostResult RunMultihost(int domain, double rate, std::uint64_t frames, doub
   res.tether_rx_bytes_s = static_cast<double>(rx1 - rx0) / wall;
   res.onboard_tx_bytes_s = static_cast<double>(ob1 - ob0) / wall;
   const auto warmup = static_cast<std::uint64_t>(std::lround(warmup_s * rate));
-  res.onboard_ms = MonitorLatencies(onboard_json, warmup, &res.onboard_reports, &res.degraded);
-  res.surface_ms = MonitorLatencies(surface_json, warmup, &res.surface_reports, nullptr);
+  res.onboard_ms = MonitorLatencies(onboard_json, warmup, &res.onboard_reports, &res.degraded,
+                                    windows, &res.clean_ms, &res.impaired_ms);
+  if (namespaces) {
+    res.surface_ms = MonitorLatencies(surface_json, warmup, &res.surface_reports, nullptr);
+  }
   res.load = load.Describe();
   return res;
 }
@@ -777,7 +875,9 @@ int main(int argc, char** argv) {
   app.add_flag("--multihost", multihost,
                "also run the pipeline across deploy/netns-lab's namespaces (root; pig-main: "
                "camera, pose, relay; pig-aux: elbow, tee; surface: monitor) at each rate and "
-               "print it against loopback with the tether's bytes per second; no frame hop");
+               "print it against loopback with the tether's bytes per second and the on-board "
+               "latency with the tether clean vs impaired (2 Mbit/s, 5 % loss, a 5 s cut); with "
+               "--security also the secured pipeline per mode; no frame hop against ddsperf");
   app.add_option("--domain", domain, "DDS domain id (default: random)");
   app.add_flag("--pong", pong, "internal: the echo side of the frame hop");
   app.add_flag("--pong-report", pong_report, "internal: with --pong, echo reports, not frames");
@@ -830,58 +930,113 @@ int main(int argc, char** argv) {
                         std::string(ETDE_SOURCE_DIR) + "/config/scenarios/prototype.yaml"));
       }
     }
+    // A PKI per security mode whose governance protects every topic with that mode's kind
+    // (make-pki.sh --onboard MODE --tether MODE); "" for none.
+    const auto make_pki = [&](const std::string& mode) -> std::string {
+      if (mode == "none") return "";
+      const std::string pki = logs + "/pki-" + mode;
+      const std::string cmd = std::string(ETDE_SOURCE_DIR) +
+                              "/deploy/security/make-pki.sh --onboard " + mode + " --tether " +
+                              mode + " " + pki + " >" + logs + "/make-pki-" + mode + ".log 2>&1";
+      if (std::system(cmd.c_str()) != 0)
+        throw etde::io::IoError("make-pki.sh failed for --security " + mode + "; see " + logs +
+                                "/make-pki-" + mode + ".log");
+      return pki;
+    };
+    const std::string scenario = std::string(ETDE_SOURCE_DIR) + "/config/scenarios/prototype.yaml";
     if (multihost) {
-      std::vector<MultihostResult> mh;
+      // Per rate: the namespaces with the tether alternately clean and impaired (no security);
+      // then per --security mode the whole pipeline under that mode, on loopback and across the
+      // namespaces (tether clean), each measured by etde-monitor alike.
+      struct Row {
+        std::string path, security;
+        MultihostResult r;
+      };
+      std::vector<std::vector<Row>> rows(rates.size());
       for (std::size_t i = 0; i < rates.size(); ++i) {
-        std::fprintf(stderr, "pipeline across namespaces at %.0f Hz, %llu frames...\n", rates[i],
-                     static_cast<unsigned long long>(frames[i]));
-        mh.push_back(
-            RunMultihost(domain, rates[i], frames[i], warmup_s, logs,
-                         std::string(ETDE_SOURCE_DIR) + "/config/scenarios/prototype.yaml"));
-        if (!mh.back().error.empty()) throw std::runtime_error(mh.back().error);
+        std::fprintf(stderr,
+                     "pipeline across namespaces at %.0f Hz, %llu frames, tether clean and "
+                     "impaired...\n",
+                     rates[i], static_cast<unsigned long long>(frames[i]));
+        rows[i].push_back({"across namespaces", "none, tether clean/impaired",
+                           RunMultihost(domain, rates[i], frames[i], warmup_s, logs, scenario, true,
+                                        "", true, config.uri)});
+        for (const std::string& mode : security) {
+          const std::string pki = make_pki(mode);
+          for (const bool ns : {false, true}) {
+            std::fprintf(stderr, "pipeline %s at %.0f Hz, security %s...\n",
+                         ns ? "across namespaces" : "on loopback", rates[i], mode.c_str());
+            rows[i].push_back({ns ? "across namespaces" : "loopback, monitored", mode,
+                               RunMultihost(domain, rates[i], frames[i], warmup_s, logs, scenario,
+                                            ns, pki, false, config.uri)});
+          }
+        }
+        for (const Row& row : rows[i]) {
+          if (!row.r.error.empty()) throw std::runtime_error(row.r.error);
+        }
       }
       std::printf(
           "\n## etde-dds-bench --multihost (640x480 frames, scheduling %s; first %.1f s of "
           "frames left out)\n\n"
-          "loopback: every component on `lo`, reports taken by the bench itself; across "
+          "loopback: every component on `lo`, reports taken by the bench itself; loopback, "
+          "monitored: the same, reports recorded by etde-monitor (as across namespaces); across "
           "namespaces: deploy/lab/hosts.yaml, reports recorded by etde-monitor in pig-main "
-          "(on-board) and on the surface (through etde-tether and the tether).\n\n",
+          "(on-board) and on the surface (through etde-tether and the tether). Security MODE: "
+          "every process under its own identity of make-pki.sh --onboard MODE --tether MODE "
+          "(every topic open / signed / encrypted).\n\n",
           sched_note.c_str(), warmup_s);
       std::printf(
-          "| rate | path | frames | reports | degraded | camera->report p50 / p99 / max ms | "
-          "tether bytes/s pig-main->surface / back | on-board bytes/s pig-main->pig-aux | load "
-          "avg min / mean / max |\n|---|---|---|---|---|---|---|---|---|\n");
+          "| rate | path | security | frames | reports | degraded | camera->report p50 / p99 / "
+          "max ms | tether bytes/s pig-main->surface / back | on-board bytes/s pig-main->pig-aux "
+          "| load avg min / mean / max |\n|---|---|---|---|---|---|---|---|---|---|\n");
+      const auto latency = [](const Percentiles& p) {
+        char b[96];
+        std::snprintf(b, sizeof b, "%.2f / %.2f / %.2f", p.p50, p.p99, p.max);
+        return std::string(b);
+      };
       for (std::size_t i = 0; i < rates.size(); ++i) {
         if (i < results.size()) {
           const auto& r = results[i];
-          std::printf(
-              "| %.0f Hz | loopback | %llu | %llu | %llu | %.2f / %.2f / %.2f | - | - | %s |\n",
-              r.rate, static_cast<unsigned long long>(r.frames),
-              static_cast<unsigned long long>(r.reports),
-              static_cast<unsigned long long>(r.degraded), r.latency_ms.p50, r.latency_ms.p99,
-              r.latency_ms.max, r.load.c_str());
+          std::printf("| %.0f Hz | loopback | none | %llu | %llu | %llu | %s | - | - | %s |\n",
+                      r.rate, static_cast<unsigned long long>(r.frames),
+                      static_cast<unsigned long long>(r.reports),
+                      static_cast<unsigned long long>(r.degraded), latency(r.latency_ms).c_str(),
+                      r.load.c_str());
         }
-        const auto& m = mh[i];
-        std::printf(
-            "| %.0f Hz | across namespaces, on-board | %llu | %llu | %llu | %.2f / %.2f / %.2f | "
-            "%.0f / %.0f | %.0f | %s |\n",
-            m.rate, static_cast<unsigned long long>(m.frames),
-            static_cast<unsigned long long>(m.onboard_reports),
-            static_cast<unsigned long long>(m.degraded), m.onboard_ms.p50, m.onboard_ms.p99,
-            m.onboard_ms.max, m.tether_tx_bytes_s, m.tether_rx_bytes_s, m.onboard_tx_bytes_s,
-            m.load.c_str());
-        std::printf(
-            "| %.0f Hz | across namespaces, surface | %llu | %llu | - | %.2f / %.2f / %.2f "
-            "| | | |\n",
-            m.rate, static_cast<unsigned long long>(m.frames),
-            static_cast<unsigned long long>(m.surface_reports), m.surface_ms.p50, m.surface_ms.p99,
-            m.surface_ms.max);
+        for (const Row& row : rows[i]) {
+          const MultihostResult& m = row.r;
+          const bool ns = row.path == "across namespaces";
+          char bytes[96] = "-", onboard[32] = "-";
+          if (ns) {
+            std::snprintf(bytes, sizeof bytes, "%.0f / %.0f", m.tether_tx_bytes_s,
+                          m.tether_rx_bytes_s);
+            std::snprintf(onboard, sizeof onboard, "%.0f", m.onboard_tx_bytes_s);
+          }
+          std::printf("| %.0f Hz | %s%s | %s | %llu | %llu | %llu | %s | %s | %s | %s |\n", m.rate,
+                      row.path.c_str(), ns ? ", on-board" : "", row.security.c_str(),
+                      static_cast<unsigned long long>(m.frames),
+                      static_cast<unsigned long long>(m.onboard_reports),
+                      static_cast<unsigned long long>(m.degraded), latency(m.onboard_ms).c_str(),
+                      bytes, onboard, m.load.c_str());
+          if (m.clean_ms.n > 0) {
+            std::printf(
+                "| %.0f Hz | ... on-board, tether clean windows | | | %zu | | %s | | | |\n"
+                "| %.0f Hz | ... on-board, tether impaired or cut windows | | | %zu | | %s "
+                "(p99 %.2fx clean) | | | |\n",
+                m.rate, m.clean_ms.n, latency(m.clean_ms).c_str(), m.rate, m.impaired_ms.n,
+                latency(m.impaired_ms).c_str(),
+                m.clean_ms.p99 > 0 ? m.impaired_ms.p99 / m.clean_ms.p99 : 0.0);
+          }
+          if (ns) {
+            std::printf("| %.0f Hz | ... surface | %s | | %llu | - | %s | | | |\n", m.rate,
+                        row.security.c_str(), static_cast<unsigned long long>(m.surface_reports),
+                        latency(m.surface_ms).c_str());
+          }
+        }
       }
-      return 0;
     }
     const double hop_rate = 30.0;
-    // DDS Security's cost: the same hops with the bench identity of a PKI per mode, whose
-    // governance protects every topic (etde/bench/* too) with that mode's kind.
+    // DDS Security's cost: the same hops with the bench identity of a PKI per mode.
     struct SecurityRow {
       std::string mode;
       HopStats frame, report;
@@ -889,14 +1044,7 @@ int main(int argc, char** argv) {
     std::vector<SecurityRow> security_rows;
     for (const std::string& mode : security) {
       std::string uri = config.uri;
-      if (mode != "none") {
-        const std::string pki = logs + "/pki-" + mode;
-        const std::string cmd = std::string(ETDE_SOURCE_DIR) +
-                                "/deploy/security/make-pki.sh --onboard " + mode + " --tether " +
-                                mode + " " + pki + " >" + logs + "/make-pki-" + mode + ".log 2>&1";
-        if (std::system(cmd.c_str()) != 0)
-          throw etde::io::IoError("make-pki.sh failed for --security " + mode + "; see " + logs +
-                                  "/make-pki-" + mode + ".log");
+      if (const std::string pki = make_pki(mode); !pki.empty()) {
         uri += ",file://" + pki + "/bench/cyclonedds-security.xml";
       }
       setenv("CYCLONEDDS_URI", uri.c_str(), 1);  // this process's participants and the pong's
@@ -905,6 +1053,32 @@ int main(int argc, char** argv) {
           mode, RunHop(domain, hop_rate, hop_samples, "/proc/self/exe", logs),
           RunHop(domain, hop_rate, hop_samples, "/proc/self/exe", logs, HopPayload::kReport)};
       security_rows.push_back(row);
+    }
+    const auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+    const auto print_security = [&] {
+      if (security_rows.empty()) return;
+      std::printf(
+          "\nDDS Security (Cyclone's plugins; make-pki.sh --onboard MODE --tether MODE), 30 Hz "
+          "ping-pong, one hop = round trip / 2, first second dropped; p50 / p99 over samples, "
+          "and the ratio of the mean to the first row's:\n\n");
+      std::printf(
+          "| security | frame hop (4,915,200 B) p50 / p99 / max ms | frame hop mean ms (x) | "
+          "report hop p50 / p99 / max ms | report hop mean ms (x) | samples frame / report |\n");
+      std::printf("|---|---|---|---|---|---|\n");
+      const SecurityRow& base = security_rows.front();
+      for (const SecurityRow& r : security_rows) {
+        std::printf(
+            "| %s | %.2f / %.2f / %.2f | %.2f (%.2f) | %.3f / %.3f / %.3f | %.3f (%.2f) | "
+            "%zu / %zu |\n",
+            r.mode.c_str(), r.frame.pooled.p50, r.frame.pooled.p99, r.frame.max, r.frame.mean,
+            ratio(r.frame.mean, base.frame.mean), r.report.pooled.p50, r.report.pooled.p99,
+            r.report.max, r.report.mean, ratio(r.report.mean, base.report.mean), r.frame.n,
+            r.report.n);
+      }
+    };
+    if (multihost) {  // no frame hop against ddsperf
+      print_security();
+      return 0;
     }
     setenv("CYCLONEDDS_URI", config.uri.c_str(), 1);
     std::fprintf(stderr, "frame hop (etde PointCloudFrame ping-pong, 30 Hz)...\n");
@@ -979,27 +1153,7 @@ int main(int argc, char** argv) {
         "| ddsperf ping/pong KS 4915200 B | %zu | %zu | %.2f | %.2f | %.2f | %.2f | - | %s |\n",
         ref.n, ref.windows, ref.mean, ref.median_window_p50, ref.median_window_p99, ref.max,
         ref.load.c_str());
-    const auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
-    if (!security_rows.empty()) {
-      std::printf(
-          "\nDDS Security (Cyclone's plugins; make-pki.sh --onboard MODE --tether MODE), 30 Hz "
-          "ping-pong, one hop = round trip / 2, first second dropped; p50 / p99 over samples, "
-          "and the ratio of the mean to the first row's:\n\n");
-      std::printf(
-          "| security | frame hop (4,915,200 B) p50 / p99 / max ms | frame hop mean ms (x) | "
-          "report hop p50 / p99 / max ms | report hop mean ms (x) | samples frame / report |\n");
-      std::printf("|---|---|---|---|---|---|\n");
-      const SecurityRow& base = security_rows.front();
-      for (const SecurityRow& r : security_rows) {
-        std::printf(
-            "| %s | %.2f / %.2f / %.2f | %.2f (%.2f) | %.3f / %.3f / %.3f | %.3f (%.2f) | "
-            "%zu / %zu |\n",
-            r.mode.c_str(), r.frame.pooled.p50, r.frame.pooled.p99, r.frame.max, r.frame.mean,
-            ratio(r.frame.mean, base.frame.mean), r.report.pooled.p50, r.report.pooled.p99,
-            r.report.max, r.report.mean, ratio(r.report.mean, base.report.mean), r.frame.n,
-            r.report.n);
-      }
-    }
+    print_security();
     std::printf(
         "\nframe hop ratio etde/ddsperf: median window p50 %.2f, mean %.2f, median window p99 "
         "%.2f (target <= 1.5)\n",

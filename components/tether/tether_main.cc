@@ -7,11 +7,11 @@
 //   - its on-board readers are reliable keep-last: Cyclone's receive thread acknowledges every
 //     sample on arrival, whatever this process does next, so the on-board writers' histories
 //     drain at on-board speed;
-//   - its tether writers are reliable keep-last with the table's depths: Cyclone prunes a
-//     keep-last history's oldest sample even when unacknowledged, so the unacknowledged bytes
-//     stay far below the WHC high-water mark and dds_write is never throttled; if a write did
-//     fail or time out (100 ms at most), only this relay waits, and it counts the sample as
-//     dropped in its health.
+//   - its tether writers are reliable keep-last with the table's depths: Cyclone never
+//     throttles a keep-last writer (its WHC high-water mark is unbounded and the oldest sample
+//     is dropped even when unacknowledged; tests/dds preview_test.cc shows it), so dds_write
+//     does not wait for the surface; if a write did fail, only this relay notices, and it
+//     counts the sample as dropped in its health.
 // Its own health ("tether") goes out on-board and, relayed like every other, to the surface.
 // It runs at ordinary priority (nice 10): retransmitting into a lossy tether costs CPU, and on
 // the camera board that CPU belongs to the frame path (SCHED_FIFO) first.

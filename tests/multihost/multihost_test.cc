@@ -509,7 +509,8 @@ TEST(Multihost, TetherCannotStallThePig) {
     stages[j["frame"].get<std::uint64_t>()] = j;
   }
   const double tail_ms = std::min(p99_clean, p99_impaired);
-  std::size_t near_all = 0, all = 0, near_tail = 0, tail = 0;
+  std::size_t near_all = 0, all = 0, near_tail = 0, tail = 0, tail_impaired = 0;
+  std::map<std::string, int> tail_by_stage;  // the stage that took longest
   std::printf(
       "  slowest on-board reports (>= %.2f ms): window, latency = frame hop + ETDE + EDE/TDE + "
       "fuse + report hop (ms), nearest lab command\n",
@@ -528,6 +529,14 @@ TEST(Multihost, TetherCannotStallThePig) {
       ++tail;
       near_tail += near < 100.0;
       const Stages s = BreakDown(r, st->second);
+      tail_impaired += w.impaired;
+      const std::pair<double, const char*> longest =
+          std::max<std::pair<double, const char*>>({{s.hop, "frame hop"},
+                                                    {s.pose, "ETDE"},
+                                                    {s.results, "EDE/TDE"},
+                                                    {s.assemble, "fuse"},
+                                                    {s.to_monitor, "report hop"}});
+      ++tail_by_stage[longest.second];
       std::printf("    %s frame %llu: %.2f = %.2f + %.2f + %.2f + %.2f + %.2f; %.0f ms from '%s'\n",
                   w.cut        ? "cut     "
                   : w.impaired ? "impaired"
@@ -539,6 +548,10 @@ TEST(Multihost, TetherCannotStallThePig) {
   std::printf(
       "  within 100 ms of a lab command: %zu of %zu slowest reports, %zu of %zu reports in all\n",
       near_tail, tail, near_all, all);
+  std::printf("  slowest reports: %zu in clean windows, %zu impaired or cut; longest stage:",
+              tail - tail_impaired, tail_impaired);
+  for (const auto& [stage, n] : tail_by_stage) std::printf(" %s %d", stage.c_str(), n);
+  std::printf("\n");
   EXPECT_EQ(degraded, 0u);
   EXPECT_GT(clean.size(), 350u);
   EXPECT_GT(impaired.size(), 350u);

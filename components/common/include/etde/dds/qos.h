@@ -62,7 +62,7 @@ inline constexpr std::array<TopicQos, kNumTopics> kQosTable = {{
   {Topic::kFeature, "etde/feature", "etde::msg::FeatureTracks", Reliability::kReliable, 32, 2.5, 0, 1.0,
    Durability::kVolatile, "the tracks after every fused report, like etde/report: reliable and as deep, so the controller sees every close; each sample carries the whole state, so volatile"},
   {Topic::kPreview, "etde/preview", "etde::msg::PreviewCloud", Reliability::kReliable, 1, 0, 0, 1.0,
-   Durability::kVolatile, "<= 1 Hz, <= 50 kB, for the surface: reliable so a lossy tether repairs a sample (best-effort loses one whenever any of its ~33 IP fragments is lost); keep-last 1 so the writer holds only the newest (48 kB, far below WhcHigh: it never throttles or blocks) and drops an unacknowledged older one; no deadline: there is none while the pose is untrusted, which is no fault (the monitor shows its age)"},
+   Durability::kVolatile, "<= 1 Hz, <= 50 kB, for the surface: reliable so a lossy tether repairs a sample (best-effort loses one whenever any of its ~33 IP fragments is lost); keep-last 1 so the writer holds only the newest (48 kB) and drops an unacknowledged older one: Cyclone never throttles a keep-last writer, so a stopped or slow surface never blocks it (tests/dds preview_test.cc); no deadline: there is none while the pose is untrusted, which is no fault (the monitor shows its age)"},
 }};
 // clang-format on
 

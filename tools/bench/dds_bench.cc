@@ -710,7 +710,9 @@ MultihostResult RunMultihost(int domain, double rate, std::uint64_t frames, doub
   }
   const int tether_domain = domain == 230 ? 229 : domain + 1;
   const std::string rate_set = "camera.rate_hz=" + std::to_string(rate);
-  const std::string tag = std::string(namespaces ? "mh" : "lo") + (pki.empty() ? "" : "-sec");
+  // Logs per path and PKI (logs/pki-MODE): mh-pki-sign-..., lo-...
+  const std::string tag = std::string(namespaces ? "mh" : "lo") +
+                          (pki.empty() ? "" : "-" + pki.substr(pki.rfind('/') + 1));
   // The identity of a component: its name without "etde-" (make-pki.sh's identities).
   const auto security = [&](const std::string& exe) {
     return pki.empty() ? std::string()

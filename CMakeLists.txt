@@ -8,7 +8,26 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# Installed under one prefix (the Debian package: /opt/etde, where deploy/etde@.service looks):
+# bin/, config/, deploy/, lib/, include/. The executables find config/ and deploy/ relative to
+# their own location (tools/io/include/etde/io/data_dir.h); the build tree has the same layout:
+# build/bin beside build/config and build/deploy, links to the source's.
+if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
+  set(CMAKE_INSTALL_PREFIX /opt/etde CACHE PATH "Install prefix" FORCE)
+endif()
+include(GNUInstallDirs)
+if(IS_ABSOLUTE "${CMAKE_INSTALL_BINDIR}")
+  message(FATAL_ERROR "CMAKE_INSTALL_BINDIR must be relative to the prefix (the executables "
+                      "find config/ from it), not ${CMAKE_INSTALL_BINDIR}")
+endif()
+file(RELATIVE_PATH ETDE_BIN_TO_PREFIX "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
+if(NOT CMAKE_BINARY_DIR STREQUAL PROJECT_SOURCE_DIR)
+  foreach(_etde_data_dir config deploy)
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${_etde_data_dir} ${CMAKE_BINARY_DIR}/${_etde_data_dir}
+         SYMBOLIC)
+  endforeach()
+endif()
 
 option(ETDE_WERROR "Treat warnings as errors" OFF)
 option(ETDE_BUILD_TESTS "Build the tests" ON)
@@ -53,6 +72,8 @@ add_subdirectory(core)
 add_subdirectory(tools)
 add_subdirectory(idl)
 add_subdirectory(components)
+# config/, deploy/, the systemd unit and the Debian package (CPack); built in build/package
+add_subdirectory(deploy package)
 if(ETDE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -23,6 +23,7 @@ target_link_libraries(etde_dds PUBLIC etde_idl CycloneDDS::ddsc etde_core etde_i
 function(etde_component name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE etde_dds CLI11::CLI11 etde_warnings ${ARGN})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 etde_component(etde-elbow elbow/elbow_main.cc)
 etde_component(etde-tee tee/tee_main.cc)

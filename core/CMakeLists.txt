@@ -23,5 +23,24 @@ add_library(etde_core
   src/preview_sampler.cc
   src/pipeline.cc
 )
-target_include_directories(etde_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(etde_core PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE etde_warnings)
+target_include_directories(etde_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(etde_core PUBLIC Eigen3::Eigen Ceres::ceres
+                      PRIVATE $<BUILD_INTERFACE:etde_warnings>)
+
+# The installed CMake package: find_package(etde) gives etde::core (the same name in this
+# build, so a downstream project may also add_subdirectory the repository).
+add_library(etde::core ALIAS etde_core)
+set_target_properties(etde_core PROPERTIES EXPORT_NAME core)
+set(ETDE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/etde)
+install(TARGETS etde_core EXPORT etdeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT etdeTargets NAMESPACE etde:: DESTINATION ${ETDE_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(etdeConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/etdeConfig.cmake
+                              INSTALL_DESTINATION ${ETDE_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/etdeConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/etdeConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/etdeConfigVersion.cmake DESTINATION ${ETDE_CMAKE_DIR})

@@ -338,7 +338,14 @@ TEST_F(ConfigFileTest, BadOverrideKeysAndValues) {
 
 TEST(DefaultConfigPath, EnvironmentOverrides) {
   ::unsetenv("ETDE_CONFIG");
-  EXPECT_EQ(DefaultConfigPath(), kDefaultFile);
+  ::unsetenv("ETDE_DATA_DIR");
+  // Found beside the executable (build/bin → build/config, the build's link to the source's).
+  EXPECT_TRUE(fs::equivalent(DefaultConfigPath(), kDefaultFile)) << DefaultConfigPath();
+  EXPECT_EQ(DefaultConfigPath().parent_path().parent_path(),
+            fs::read_symlink("/proc/self/exe").parent_path().parent_path());
+  ::setenv("ETDE_DATA_DIR", "/elsewhere", 1);
+  EXPECT_EQ(DefaultConfigPath(), fs::path("/elsewhere/config/etde.yaml"));
+  ::unsetenv("ETDE_DATA_DIR");
   ::setenv("ETDE_CONFIG", "/somewhere/else.yaml", 1);
   EXPECT_EQ(DefaultConfigPath(), fs::path("/somewhere/else.yaml"));
   ::unsetenv("ETDE_CONFIG");

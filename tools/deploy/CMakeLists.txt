@@ -6,3 +6,4 @@ target_link_libraries(etde_deploy PUBLIC etde_io PRIVATE yaml-cpp etde_warnings)
 
 add_executable(etde-deploy src/etde_deploy_main.cc)
 target_link_libraries(etde-deploy PRIVATE etde_deploy etde_io CLI11::CLI11 etde_warnings)
+install(TARGETS etde-deploy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,8 +9,6 @@ add_library(etde_eval
 target_include_directories(etde_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(etde_eval PUBLIC etde_core etde_io nlohmann_json::nlohmann_json
                       PRIVATE fmt::fmt etde_warnings)
-target_compile_definitions(etde_eval PRIVATE
-                           ETDE_EVAL_SUITE_DIR="${PROJECT_SOURCE_DIR}/config/eval")
 
 # etde_eval_runner: suite cases through the simulator and the pipeline, in memory.
 add_library(etde_eval_runner src/runner.cc)
@@ -20,6 +18,7 @@ target_link_libraries(etde_eval_runner PUBLIC etde_eval etde_sim etde_core etde_
 # etde-eval: the evaluation table (and --json, --plot-dir).
 add_executable(etde-eval src/eval_main.cc)
 target_link_libraries(etde-eval PRIVATE etde_eval_runner CLI11::CLI11 etde_warnings)
+install(TARGETS etde-eval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # etde-pose-eval: the §4.1 pose-fit table (along-ray vs canonical residual vs PCL RANSAC).
 add_executable(etde-pose-eval pose_eval.cc)

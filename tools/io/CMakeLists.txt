@@ -8,6 +8,7 @@ add_library(etde_io
   src/cli.cc
   src/yaml_param_reader.cc
   src/config.cc
+  src/data_dir.cc
   src/cloud_file.cc
   src/pcd_codec.cc
   src/recording.cc
@@ -16,8 +17,7 @@ target_include_directories(etde_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(etde_io
   PUBLIC etde_core yaml-cpp
   PRIVATE CLI11::CLI11 liblzf::liblzf etde_warnings)
-target_compile_definitions(etde_io PRIVATE
-  ETDE_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/etde.yaml")
+target_compile_definitions(etde_io PRIVATE ETDE_BIN_TO_PREFIX="${ETDE_BIN_TO_PREFIX}")
 if(ETDE_WITH_PCL)
   find_package(PCL 1.13 REQUIRED COMPONENTS common io)
   target_sources(etde_io PRIVATE src/ply_pcl.cc)
@@ -29,3 +29,4 @@ endif()
 
 add_executable(etde-config src/etde_config_main.cc)
 target_link_libraries(etde-config PRIVATE etde_io CLI11::CLI11 etde_warnings)
+install(TARGETS etde-config RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

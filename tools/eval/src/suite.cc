@@ -5,12 +5,9 @@
 #include <cstdlib>
 #include <set>
 
+#include "etde/io/data_dir.h"
 #include "etde/io/errors.h"
 #include "etde/io/yaml_param_reader.h"
-
-#ifndef ETDE_EVAL_SUITE_DIR
-#error "ETDE_EVAL_SUITE_DIR (path of config/eval) must be defined by the build"
-#endif
 
 namespace etde::eval {
 namespace {
@@ -183,7 +180,7 @@ Suite LoadSuite(const std::filesystem::path& file) {
 
 std::filesystem::path SuiteDir() {
   if (const char* env = std::getenv("ETDE_EVAL_DIR"); env != nullptr && *env != '\0') return env;
-  return ETDE_EVAL_SUITE_DIR;
+  return io::DataDir() / "config" / "eval";
 }
 
 std::filesystem::path ResolveSuitePath(std::string_view name_or_path) {

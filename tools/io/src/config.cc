@@ -8,11 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include "etde/io/data_dir.h"
 #include "number_text.h"
-
-#ifndef ETDE_DEFAULT_CONFIG
-#error "ETDE_DEFAULT_CONFIG (path of config/etde.yaml) must be defined by the build"
-#endif
 
 namespace etde::io {
 
@@ -157,9 +154,15 @@ class YamlDumper : public ParamVisitor {
 
 }  // namespace
 
+namespace {
+std::filesystem::path InstalledConfigPath() {
+  return DataDir() / "config" / "etde.yaml";
+}
+}  // namespace
+
 std::filesystem::path DefaultConfigPath() {
   if (const char* env = std::getenv("ETDE_CONFIG"); env != nullptr && *env != '\0') return env;
-  return ETDE_DEFAULT_CONFIG;
+  return InstalledConfigPath();
 }
 
 void ApplyOverrides(Params& params, std::span<const std::string> overrides) {
@@ -214,7 +217,7 @@ std::shared_ptr<ConfigOptions> AddConfigOptions(CLI::App& app) {
   auto options = std::make_shared<ConfigOptions>();
   app.add_option_function<std::string>(
          "--config", [options](const std::string& file) { options->file = file; },
-         "parameter file (default: $ETDE_CONFIG or " + std::string(ETDE_DEFAULT_CONFIG) + ")")
+         "parameter file (default: $ETDE_CONFIG or " + InstalledConfigPath().string() + ")")
       ->type_name("FILE");
   app.add_option_function<std::vector<std::string>>(
          "--set",

@@ -41,11 +41,11 @@ struct Suite {
 Suite LoadSuite(const std::filesystem::path& file);
 
 // A suite given on the command line: an existing file as it is, else NAME resolved to
-// config/eval/NAME.yaml in the source tree (or $ETDE_EVAL_DIR/NAME.yaml when set).
+// config/eval/NAME.yaml under the data directory (or $ETDE_EVAL_DIR/NAME.yaml when set).
 // Throws io::ConfigError naming both places looked at.
 std::filesystem::path ResolveSuitePath(std::string_view name_or_path);
 
-// Folder of the suites in the source tree ($ETDE_EVAL_DIR when set).
+// Folder of the suites: $ETDE_EVAL_DIR when set, else config/eval under io::DataDir().
 std::filesystem::path SuiteDir();
 
 }  // namespace etde::eval

@@ -17,7 +17,7 @@ class App;
 
 namespace etde::io {
 
-// config/etde.yaml in the source tree (a compile-time path), or $ETDE_CONFIG when set.
+// $ETDE_CONFIG when set, else config/etde.yaml under DataDir() (data_dir.h).
 std::filesystem::path DefaultConfigPath();
 
 // Loads `file` into Params, starting from the struct defaults (Table 4, §6.1), then applies

@@ -72,7 +72,9 @@ ROOT="$WORK/root"
 mkdir -p "$ROOT/var/lib/dpkg/info" "$ROOT/var/lib/dpkg/updates"
 touch "$ROOT/var/lib/dpkg/status"
 # The root has no other package: the declared dependencies are the host's (checked above).
-dpkg --root="$ROOT" --force-depends --force-script-chrootless -i "$DEB" >"$WORK/dpkg.log" 2>&1 ||
+force_root=()
+[[ $(id -u) -eq 0 ]] || force_root=(--force-not-root)
+dpkg --root="$ROOT" "${force_root[@]}" --force-depends --force-script-chrootless -i "$DEB" >"$WORK/dpkg.log" 2>&1 ||
   { cat "$WORK/dpkg.log" >&2; fail "dpkg -i into $ROOT failed"; }
 dpkg --root="$ROOT" -s etde | grep -q '^Status: install ok installed' || fail "dpkg: not installed"
 INSTALLED="$ROOT$PREFIX"

@@ -46,3 +46,12 @@ if(NOT ETDE_ONBOARD_ONLY)
   add_dependencies(etde-dds-bench etde-camera etde-pose etde-elbow etde-tee etde-tether
                    etde-monitor etde-deploy)
 endif()
+
+# The qemu-user instruction counter of tools/bench/count-instructions: a host plugin, so only in
+# the host (x86) build; it counts the guest instructions of every architecture's bench_pipeline.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_library(qemu_insn_count MODULE qemu_insn_count.c)
+  set_target_properties(qemu_insn_count PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+  target_link_libraries(qemu_insn_count PRIVATE etde_warnings)
+endif()

@@ -30,6 +30,24 @@ if(NOT ETDE_ONBOARD_ONLY AND NOT ETDE_WITH_PCL)
                       "for ETDE_ONBOARD_ONLY")
 endif()
 
+# Sanitizers for every target (tools/etde test --sanitize LIST): address,undefined for the whole
+# suite, thread for the DDS and component tests. Any report aborts the test that caused it.
+set(ETDE_SANITIZE "" CACHE STRING "Comma-separated -fsanitize list for every target (empty: none)")
+if(ETDE_SANITIZE)
+  add_compile_options(-fsanitize=${ETDE_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${ETDE_SANITIZE})
+endif()
+# libFuzzer targets (tests/fuzz; clang only, its own build directory: tools/etde fuzz). Every
+# target is instrumented for coverage; the fuzzers themselves link libFuzzer's main.
+option(ETDE_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+if(ETDE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ETDE_FUZZ needs clang (CXX=clang++; tools/etde fuzz sets it)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Every project target links this for the warning set (-Werror in CI via tools/etde test).
 add_library(etde_warnings INTERFACE)
 target_compile_options(etde_warnings INTERFACE -Wall -Wextra -Wpedantic
@@ -55,4 +73,6 @@ add_subdirectory(idl)
 add_subdirectory(components)
 if(ETDE_BUILD_TESTS)
   add_subdirectory(tests)
+elseif(ETDE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

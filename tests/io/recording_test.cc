@@ -349,6 +349,85 @@ TEST_F(BadCloud, TruncatedAndCorruptAsciiPcd) {
   EXPECT_THAT(ReadError(file), HasSubstr("is not a number"));
 }
 
+// Headers the fuzzer (tests/fuzz, target pcd; the inputs are in tests/fuzz/regressions/pcd)
+// found to crash the reader or make it allocate gigabytes: each is now an IoError naming the
+// problem, found before any allocation the file's size does not justify.
+std::string PcdHeader(const std::string& fields, const std::string& size, const std::string& type,
+                      const std::string& count, std::uint64_t width, const std::string& data) {
+  return "VERSION 0.7\nFIELDS " + fields + "\nSIZE " + size + "\nTYPE " + type + "\nCOUNT " +
+         count + "\nWIDTH " + std::to_string(width) + "\nHEIGHT 1\nPOINTS " +
+         std::to_string(width) + "\nDATA " + data + "\n";
+}
+
+TEST_F(BadCloud, AsciiValueBeyondFloat32IsAnErrorNotGarbage) {
+  // 1e300 is a double but no float32: the reader once stored an empty optional's bytes.
+  WriteText(
+      dir_ / "big.pcd",
+      PcdHeader("x y z intensity", "4 4 4 4", "F F F F", "1 1 1 1", 1, "ascii") + "1e300 0 0 1\n");
+  EXPECT_THAT(ReadError(dir_ / "big.pcd"),
+              HasSubstr("big.pcd: point data line 1: '1e300' is not a number within the range "
+                        "of a float32 field"));
+  // In a double field the same value is fine (and skipped).
+  WriteText(dir_ / "double.pcd",
+            PcdHeader("x y z intensity d", "4 4 4 4 8", "F F F F F", "1 1 1 1 1", 1, "ascii") +
+                "1 2 3 4 1e300\n");
+  Frame f;
+  ReadCloudFile(dir_ / "double.pcd", f);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f.points[0].z, 3.0f);
+}
+
+TEST_F(BadCloud, AsciiHeaderDeclaringMorePointsThanTheFileCanHold) {
+  WriteText(dir_ / "huge.pcd",
+            PcdHeader("x y z intensity", "4 4 4 4", "F F F F", "1 1 1 1", 268435456, "ascii") +
+                "1 2 3 4\n");
+  EXPECT_THAT(ReadError(dir_ / "huge.pcd"),
+              HasSubstr("huge.pcd: the header declares 268435456 points of 4 values, more than "
+                        "the 8 bytes of point data can hold (truncated?)"));
+}
+
+TEST_F(BadCloud, PointRecordBeyond64KiBIsRejected) {
+  // A padding field of 1073741823 × 4 bytes once wrapped the record size to 12 bytes and the
+  // reader read 4 GB past its buffer.
+  WriteText(dir_ / "wrap.pcd", PcdHeader("pad x y z intensity", "4 4 4 4 4", "U F F F F",
+                                         "1073741823 1 1 1 1", 2, "binary") +
+                                   std::string(64, '\0'));
+  EXPECT_THAT(ReadError(dir_ / "wrap.pcd"),
+              HasSubstr("wrap.pcd: not a valid PCD file (field 'pad' makes a point record of "
+                        "4294967292 bytes (at most 65536))"));
+}
+
+TEST_F(BadCloud, CompressedSizeNoLzfStreamCanReach) {
+  // 268435455 points of 16 bytes from 4 compressed bytes: 4 GB allocated before LZF failed.
+  const std::uint32_t sizes[2] = {4, 268435455u * 16u};
+  WriteText(dir_ / "lzf.pcd", PcdHeader("x y z intensity", "4 4 4 4", "F F F F", "1 1 1 1",
+                                        268435455, "binary_compressed") +
+                                  std::string(reinterpret_cast<const char*>(sizes), 8) +
+                                  std::string(4, '\0'));
+  EXPECT_THAT(ReadError(dir_ / "lzf.pcd"),
+              HasSubstr("lzf.pcd: compressed data of 4 bytes cannot expand to 4294967280 "
+                        "(corrupt)"));
+}
+
+TEST_F(BadCloud, CompressedPaddingIsLeftOut) {
+  // Padding fields ("_") are not in PCL's compressed columns: a padding field of any size
+  // added to the header of a compressed file leaves its points as they were.
+  const fs::path file = Good(CloudFormat::kPcdBinaryCompressed, "pad.pcd");
+  std::string text = ReadText(file);
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    ASSERT_NE(text.find(from), std::string::npos) << from;
+    text.replace(text.find(from), from.size(), to);
+  };
+  replace("FIELDS x y z intensity", "FIELDS x _ y z intensity");
+  replace("SIZE 4 4 4 4", "SIZE 4 4 4 4 4");
+  replace("TYPE F F F F", "TYPE F U F F F");
+  replace("COUNT 1 1 1 1", "COUNT 1 16000 1 1 1");
+  WriteText(file, text);
+  Frame f;
+  ReadCloudFile(file, f);
+  EXPECT_TRUE(SamePoints(f, MakeFrame(64, 48, 0)));
+}
+
 TEST_F(BadCloud, HeaderDeclaringMorePointsThanStored) {
   const fs::path file = Good(CloudFormat::kPcdBinary, "more.pcd");
   std::string text = ReadText(file);
@@ -489,6 +568,28 @@ TEST_F(BadCsv, BadGravity) {
   WriteText(dir_ / "frames.csv", header + "0,a.pcd,0,0,3,4\n");
   EXPECT_NEAR((RecordingReader(dir_).meta(0).gravity - Eigen::Vector3d(0, 0.6, 0.8)).norm(), 0,
               1e-15);
+}
+
+// Rows the fuzzer (tests/fuzz, target frames_csv) found accepted wrongly; the inputs are in
+// tests/fuzz/regressions/frames_csv.
+TEST_F(BadCsv, GravityNearTheDoubleRangeIsNormalised) {
+  // |(1e300, 1e300, 0)| overflowed to inf and the "unit" gravity came out (0, 0, 0).
+  WriteText(dir_ / "frames.csv",
+            "index,file,odometer_m,gravity_x,gravity_y,gravity_z\n0,a.pcd,0,1e300,1e300,0\n");
+  const RecordingReader reader(dir_);
+  EXPECT_NEAR((reader.meta(0).gravity - Eigen::Vector3d(1, 1, 0).normalized()).norm(), 0, 1e-15);
+  EXPECT_NEAR(reader.gravity_norm(0) / 1e300, std::sqrt(2.0), 1e-12);
+}
+
+TEST_F(BadCsv, FileOutsideTheRecordingDirectory) {
+  const std::string header = "index,file,odometer_m,gravity_x,gravity_y,gravity_z\n";
+  const std::string name = dir_.filename().string();
+  for (const std::string& file :
+       {"../" + name + "/a.pcd", (dir_ / "a.pcd").string(), std::string("./a.pcd")}) {
+    EXPECT_THAT(OpenError(header + "0," + file + ",0,0,0,1\n"),
+                HasSubstr(csv() + ":2: column 'file': '" + file +
+                          "' is not a file name in the recording directory"));
+  }
 }
 
 TEST_F(BadCsv, RowNamingAMissingFile) {

@@ -48,6 +48,21 @@ std::vector<std::string_view> Words(std::string_view line) {
   return words;
 }
 
+constexpr std::uint64_t kMaxPointStep = 65536;
+
+// a × b, or nullopt when it does not fit a size_t.
+std::optional<std::size_t> Product(std::size_t a, std::size_t b) {
+  std::size_t product = 0;
+  if (__builtin_mul_overflow(a, b, &product)) return std::nullopt;
+  return product;
+}
+
+// The bytes after the header: what the declared points must fit in.
+std::uintmax_t BodyBytes(const fs::path& file, const PcdHeader& h) {
+  const std::uintmax_t size = FileSizeOf(file);
+  return size - std::min<std::uintmax_t>(size, h.data_offset);
+}
+
 [[noreturn]] void BadHeader(const fs::path& file, const std::string& what) {
   FailFile(file, "not a valid PCD file (" + what + ")");
 }
@@ -139,8 +154,14 @@ PcdHeader ReadHeader(const fs::path& file, std::ifstream& in) {
       BadHeader(file, Cat("field '", names[i], "' has SIZE ", sizes[i], " TYPE ", types[i],
                           " COUNT ", f.count == 0 ? "0" : "n"));
     }
+    // A record beyond 64 KiB is no point cloud anyone writes (and would overflow the offsets).
+    const std::uint64_t step = std::uint64_t{h.point_step} + std::uint64_t{f.size} * f.count;
+    if (step > kMaxPointStep) {
+      BadHeader(file, Cat("field '", names[i], "' makes a point record of ", std::to_string(step),
+                          " bytes (at most ", std::to_string(kMaxPointStep), ")"));
+    }
     f.offset = h.point_step;
-    h.point_step += f.size * f.count;
+    h.point_step = static_cast<std::uint32_t>(step);
     h.fields.push_back(std::move(f));
   }
   const std::streamoff offset = in.tellg();
@@ -168,6 +189,14 @@ void ReadAsciiBody(const fs::path& file, std::ifstream& in, const PcdHeader& h,
     for (std::uint32_t k = 0; k < f.count; ++k)
       store.push_back(f.type == 'F' && f.size == 4 ? f.offset + 4 * k : std::string::npos);
   }
+  // Every point line holds at least one character per token: a header declaring more points
+  // than that is a truncated (or corrupt) file, found before allocating for them.
+  const std::uintmax_t body = BodyBytes(file, h);
+  if (tokens == 0 || h.points > body / tokens) {
+    FailFile(file, "the header declares " + std::to_string(h.points) + " points of " +
+                       std::to_string(tokens) + " values, more than the " + std::to_string(body) +
+                       " bytes of point data can hold (truncated?)");
+  }
   records.assign(h.points * h.point_step, 0);
   std::string line;
   std::size_t lines = 0;
@@ -187,12 +216,13 @@ void ReadAsciiBody(const fs::path& file, std::ifstream& in, const PcdHeader& h,
       const std::size_t end = rest.find_first_of(" \t");
       const std::string_view token = rest.substr(0, end);
       const std::optional<float> value = AsciiFloat(token);
-      if (!value && !ParseNumber<double>(token)) {
+      const bool stored = found < tokens && store[found] != std::string::npos;
+      if (!value && (stored || !ParseNumber<double>(token))) {
         FailFile(file, "point data line " + std::to_string(line_number) + ": '" +
-                           std::string(token) + "' is not a number");
+                           std::string(token) + "' is not a number" +
+                           (stored ? " within the range of a float32 field" : ""));
       }
-      if (found < tokens && store[found] != std::string::npos)
-        std::memcpy(record + store[found], &*value, 4);
+      if (stored) std::memcpy(record + store[found], &*value, 4);
       ++found;
       rest = end == std::string_view::npos ? std::string_view() : TrimSpace(rest.substr(end));
     }
@@ -209,17 +239,17 @@ void ReadAsciiBody(const fs::path& file, std::ifstream& in, const PcdHeader& h,
 
 void ReadBinaryBody(const fs::path& file, std::ifstream& in, const PcdHeader& h,
                     std::vector<std::uint8_t>& records) {
-  const std::size_t body = h.points * h.point_step;
-  const std::uintmax_t size = FileSizeOf(file);
+  const std::optional<std::size_t> body = Product(h.points, h.point_step);
+  const std::uintmax_t have = BodyBytes(file, h);
   // Trailing bytes are accepted: PCL 1.13's own PCLPointCloud2 writer pads files by a page.
-  if (size < h.data_offset + body) {
-    FailFile(file, "binary point data is " +
-                       std::to_string(size - std::min<std::uintmax_t>(size, h.data_offset)) +
-                       " bytes, the header declares " + std::to_string(h.points) +
-                       " points = " + std::to_string(body) + " bytes (truncated)");
+  if (!body || have < *body) {
+    FailFile(file, "binary point data is " + std::to_string(have) + " bytes, the header declares " +
+                       std::to_string(h.points) + " points of " + std::to_string(h.point_step) +
+                       " bytes = " + (body ? std::to_string(*body) : std::string("too many")) +
+                       " bytes (truncated)");
   }
-  records.resize(body);
-  in.read(reinterpret_cast<char*>(records.data()), static_cast<std::streamsize>(body));
+  records.resize(*body);
+  in.read(reinterpret_cast<char*>(records.data()), static_cast<std::streamsize>(*body));
   if (!in) FailFile(file, "cannot read the binary point data");
 }
 
@@ -228,39 +258,60 @@ bool IsPadding(const CloudField& f) {
   return f.name == "_";
 }
 
-void ReadCompressedBody(const fs::path& file, std::ifstream& in, const PcdHeader& h,
+// The records come back without the padding fields: `h` is changed to that layout (padding
+// may declare any size, which must not decide the allocation).
+void ReadCompressedBody(const fs::path& file, std::ifstream& in, PcdHeader& h,
                         std::vector<std::uint8_t>& records) {
   std::uint32_t sizes[2] = {0, 0};  // compressed, uncompressed
   in.read(reinterpret_cast<char*>(sizes), sizeof sizes);
   if (!in) FailFile(file, "compressed point data is missing (truncated)");
-  std::size_t body = 0;
+  // The unpadded record: what one point contributes to the columns (point_step ≤ 64 KiB).
+  std::size_t unpadded = 0;
   for (const CloudField& f : h.fields)
-    if (!IsPadding(f)) body += h.points * f.size * f.count;
-  if (sizes[1] != body) {
+    if (!IsPadding(f)) unpadded += static_cast<std::size_t>(f.size) * f.count;
+  const std::optional<std::size_t> body = Product(h.points, unpadded);
+  if (!body || sizes[1] != *body) {
     FailFile(file, "compressed data expands to " + std::to_string(sizes[1]) +
-                       " bytes, the header declares " + std::to_string(body) + " (corrupt)");
+                       " bytes, the header declares " +
+                       (body ? std::to_string(*body) : std::string("more")) + " (corrupt)");
   }
-  const std::uintmax_t size = FileSizeOf(file);
-  if (size < h.data_offset + 8ull + sizes[0]) {
-    FailFile(file, "compressed point data is " + std::to_string(size - h.data_offset - 8) +
+  const std::uintmax_t have = BodyBytes(file, h);
+  if (have < 8ull + sizes[0]) {
+    FailFile(file, "compressed point data is " +
+                       std::to_string(have - std::min<std::uintmax_t>(have, 8)) +
                        " bytes, expected " + std::to_string(sizes[0]) + " (truncated)");
+  }
+  // LZF encodes at most 264 bytes in a 3-byte back reference: no valid stream expands by more
+  // than 88 times (this bounds the allocation by the file's size).
+  if (sizes[1] / 88 > sizes[0] + 1u) {
+    FailFile(file, "compressed data of " + std::to_string(sizes[0]) + " bytes cannot expand to " +
+                       std::to_string(sizes[1]) + " (corrupt)");
   }
   std::vector<std::uint8_t> packed(sizes[0]);
   in.read(reinterpret_cast<char*>(packed.data()), static_cast<std::streamsize>(sizes[0]));
   if (!in) FailFile(file, "cannot read the compressed point data");
-  std::vector<std::uint8_t> columns(body);
-  if (body > 0) {
+  std::vector<std::uint8_t> columns(*body);
+  if (*body > 0) {
     const unsigned int got = lzf_decompress(packed.data(), sizes[0], columns.data(), sizes[1]);
     if (got != sizes[1]) {
       FailFile(file, "compressed point data is corrupt (LZF expanded " + std::to_string(got) +
                          " of " + std::to_string(sizes[1]) + " bytes)");
     }
   }
-  // Columns (all x, all y, ...) back to records (x y z ... per point).
-  records.assign(h.points * h.point_step, 0);
-  const std::uint8_t* column = columns.data();
+  // Columns (all x, all y, ...) back to records (x y z ... per point), padding left out.
+  std::vector<CloudField> fields;
+  std::uint32_t step = 0;
   for (const CloudField& f : h.fields) {
     if (IsPadding(f)) continue;
+    fields.push_back(f);
+    fields.back().offset = step;
+    step += f.size * f.count;
+  }
+  h.fields = std::move(fields);
+  h.point_step = step;
+  records.assign(*body, 0);
+  const std::uint8_t* column = columns.data();
+  for (const CloudField& f : h.fields) {
     const std::size_t bytes = static_cast<std::size_t>(f.size) * f.count;
     for (std::size_t i = 0; i < h.points; ++i)
       std::memcpy(records.data() + i * h.point_step + f.offset, column + i * bytes, bytes);
@@ -284,7 +335,7 @@ std::string HeaderText(const Frame& frame, std::string_view data) {
 void ReadPcd(const fs::path& file, Frame& out) {
   std::ifstream in(file, std::ios::binary);
   if (!in) FailFile(file, "cannot open the file for reading");
-  const PcdHeader h = ReadHeader(file, in);
+  PcdHeader h = ReadHeader(file, in);
   CheckXyziFields(file, h.fields, h.point_step);
   in.clear();
   in.seekg(static_cast<std::streamoff>(h.data_offset));

@@ -176,7 +176,8 @@ RecordingReader::RecordingReader(fs::path dir, PointFrame frame)
     meta.index = *index;
     meta.odometer_m = number("odometer_m");
     Eigen::Vector3d gravity(number("gravity_x"), number("gravity_y"), number("gravity_z"));
-    const double norm = gravity.norm();
+    // stableNorm: components near the double range (1e300) must not overflow to inf.
+    const double norm = gravity.stableNorm();
     if (!(norm > 1e-9)) throw bad("gravity_x", "gravity vector is zero; it must be a direction");
     gravity /= norm;
     meta.gravity = frame_ == PointFrame::kOptical ? OpticalToCamera(gravity) : gravity;
@@ -192,6 +193,9 @@ RecordingReader::RecordingReader(fs::path dir, PointFrame frame)
     }
     const std::string file(cell("file"));
     if (file.empty()) throw bad("file", "empty file name");
+    // A recording is one directory: a path elsewhere ("../x", "/x", "sub/x") is not its frame.
+    if (fs::path(file).filename() != fs::path(file) || file == "." || file == "..")
+      throw bad("file", "'" + file + "' is not a file name in the recording directory");
     if (!fs::is_regular_file(dir_ / file, ec))
       throw bad("file", "'" + file + "' does not exist in " + dir_.string());
     meta_.push_back(meta);

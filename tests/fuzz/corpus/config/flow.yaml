@@ -1,0 +1,1 @@
+{pose: {num_points: 64}, elbow: {}}

@@ -1,0 +1,2 @@
+pose:
+  num_points: 128

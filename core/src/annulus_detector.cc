@@ -9,9 +9,13 @@ int AnnulusOf(double radial_offset, const DetectionParams& p) {
   // t > 0 is the distance past the margin; annulus k covers t in ((k−1)δ_r, kδ_r].
   const double t = std::abs(radial_offset) - p.wall_margin_m;
   if (!(t > 0.0)) return 0;
-  const int k = static_cast<int>(std::ceil(t / p.annulus_width_m));
-  if (radial_offset < 0.0) return k <= p.num_inner_annuli ? -k : 0;
-  return k <= p.num_outer_annuli ? k : 0;
+  // Compared as a double first: a point far off the wall (a corrupt sample: 1e20 m) must not
+  // reach the int conversion, whose overflow is undefined (it gave INT_MIN, an index far
+  // outside the annulus counters).
+  const double k = std::ceil(t / p.annulus_width_m);
+  const int last = radial_offset < 0.0 ? p.num_inner_annuli : p.num_outer_annuli;
+  if (!(k <= last)) return 0;  // beyond the last annulus (or t/δ_r not a number)
+  return radial_offset < 0.0 ? -static_cast<int>(k) : static_cast<int>(k);
 }
 
 int AnnulusThreshold(const DetectionParams& p, int point_skip) {

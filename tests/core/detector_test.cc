@@ -2,6 +2,8 @@
 // thresholds, and no false detection on a noisy oval straight pipe.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "etde/annulus_detector.h"
 #include "etde/elbow_estimator.h"
 #include "etde/partition.h"
@@ -26,6 +28,18 @@ TEST(AnnulusOf, Boundaries) {
   EXPECT_EQ(AnnulusOf(m + 5 * w - eps, d), 5);
   EXPECT_EQ(AnnulusOf(m + 5 * w + eps, d), 0);  // beyond the last annulus
   EXPECT_EQ(AnnulusOf(-m - 5 * w - eps, d), 0);
+}
+
+// Points far off the wall (a corrupt work item; tests/fuzz/regressions/dds_sample) are in no
+// annulus: the annulus index once overflowed int and counted into memory far outside the
+// counters.
+TEST(AnnulusOf, FarOffTheWallIsInNoAnnulus) {
+  DetectionParams d;
+  for (double offset : {1e10, 3.3e20, 1e300, std::numeric_limits<double>::infinity(),
+                        std::numeric_limits<double>::quiet_NaN()}) {
+    EXPECT_EQ(AnnulusOf(offset, d), 0) << offset;
+    EXPECT_EQ(AnnulusOf(-offset, d), 0) << -offset;
+  }
 }
 
 TEST(AnnulusThreshold, ScalesWithPointSkipping) {

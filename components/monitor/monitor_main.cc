@@ -92,7 +92,9 @@ class EventLog {
   }
   void Write(Json event, bool plain) {
     event["t"] = static_cast<double>(RealtimeNs()) * 1e-9;
-    const std::string line = event.dump();
+    // A peer's strings (component names, details) need not be UTF-8: replaced, not thrown
+    // on (found by tests/fuzz, target dds_sample: a Health sample stopped the monitor).
+    const std::string line = event.dump(-1, ' ', false, Json::error_handler_t::replace);
     if (file_.is_open()) {
       file_ << line << '\n';
       file_.flush();

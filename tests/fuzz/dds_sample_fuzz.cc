@@ -101,7 +101,9 @@ void Use(std::size_t type, const void* sample) {
       break;
     }
     case 9:
-      (void)etde::dds::HealthToJson(*static_cast<const etde_msg_Health*>(sample)).dump();
+      // As the monitor's event log writes it (strings need not be UTF-8).
+      (void)etde::dds::HealthToJson(*static_cast<const etde_msg_Health*>(sample))
+          .dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
       break;
   }
 }

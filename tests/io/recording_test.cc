@@ -466,6 +466,19 @@ TEST_F(BadCloud, ForeignFieldOrderIsRead) {
 }
 
 #ifdef ETDE_IO_HAVE_PLY
+TEST_F(BadCloud, PlyVertexListPropertyIsRefusedNotAnAbort) {
+  // PCL 1.13 aborts on a list property of the vertex element (found by tests/fuzz, target ply;
+  // the input is tests/fuzz/regressions/ply/list_property_on_vertex).
+  WriteText(dir_ / "list.ply",
+            "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+            "property float z\nproperty float intensity\nproperty list uchar int idx\n"
+            "end_header\n1 2 3 4 1 0\n");
+  EXPECT_THAT(ReadError(dir_ / "list.ply"),
+              HasSubstr("list.ply: PLY vertex element has a list property"));
+}
+#endif  // ETDE_IO_HAVE_PLY
+
+#ifdef ETDE_IO_HAVE_PLY
 TEST_F(BadCloud, AsciiPlyFromAnotherToolIsReadAndCheckedForLength) {
   const std::string header =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"

@@ -51,6 +51,7 @@ void CheckPlySize(const fs::path& file) {
   std::uintmax_t least = 0;
   std::uintmax_t count = 0;
   bool header_done = false;
+  std::string element;  // the element the properties that follow belong to
   while (std::getline(in, line)) {
     std::istringstream words{std::string(TrimSpace(line))};
     std::string keyword;
@@ -60,11 +61,14 @@ void CheckPlySize(const fs::path& file) {
       words >> kind;
       binary = kind != "ascii";
     } else if (keyword == "element") {
-      std::string name;
-      words >> name >> count;
+      words >> element >> count;
     } else if (keyword == "property") {
       std::string type;
       words >> type;
+      // PCL 1.13 asserts (aborts the process) on a list property of the vertex element
+      // (found by tests/fuzz, target ply): refused here with a message instead.
+      if (type == "list" && element == "vertex")
+        FailFile(file, "PLY vertex element has a list property (not a point cloud we read)");
       if (type == "list") {
         std::string length_type;
         words >> length_type;

@@ -57,9 +57,8 @@ class Bytes {
 // A directory of this process's own (made once, removed at exit) for inputs read from files.
 inline const std::filesystem::path& ScratchDir() {
   static const std::filesystem::path dir = [] {
-    const char* base = std::getenv("TMPDIR");
-    std::filesystem::path d = std::filesystem::path(base != nullptr && *base ? base : "/tmp") /
-                              ("etde-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::path d =
+        std::filesystem::temp_directory_path() / ("etde-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     static struct Remove {
       std::filesystem::path d;

@@ -56,6 +56,9 @@ void CheckPlySize(const fs::path& file) {
     std::istringstream words{std::string(TrimSpace(line))};
     std::string keyword;
     words >> keyword;
+    // PCL 1.13 asserts (aborts) on an obj_info line that does not start the line (tests/fuzz).
+    if (keyword == "obj_info" && line.rfind("obj_info", 0) != 0)
+      FailFile(file, "PLY obj_info line does not start its line (corrupt header)");
     if (keyword == "format") {
       std::string kind;
       words >> kind;

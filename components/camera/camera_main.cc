@@ -262,9 +262,11 @@ int RunCamera(const CommonOptions& common, const CameraOptions& o) {
   const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
   const std::int64_t start_ns = MonotonicNs();
   std::uint64_t published = 0;
-  // How long each dds_write took and where that time went (exit summary).
-  std::vector<WriteProbe> writes;
-  writes.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(total, 1u << 20)));
+  // How long each dds_write took and where that time went (exit summary): the last
+  // kWriteProbes writes, in a ring allocated and touched here, so that memory stays flat however
+  // long the camera runs (etde-dds-bench --soak).
+  constexpr std::uint64_t kWriteProbes = 8192;
+  std::vector<WriteProbe> writes(static_cast<std::size_t>(std::min(total, kWriteProbes)));
   for (std::uint64_t n = 0; n < total && !StopRequested(); ++n) {
     const std::uint64_t i = n % run_frames;
     const std::int64_t due = start_ns + static_cast<std::int64_t>(n) * period_ns;
@@ -294,9 +296,7 @@ int RunCamera(const CommonOptions& common, const CameraOptions& o) {
     const std::int64_t w0 = MonotonicNs();
     Check(dds_write(writer, &msg), "publishing a frame");
     const std::int64_t w1 = MonotonicNs();
-    if (writes.size() < writes.capacity()) {
-      writes.push_back(WriteProbe::Between(n, w0, w1, before, ReadThreadTimes()));
-    }
+    writes[n % writes.size()] = WriteProbe::Between(n, w0, w1, before, ReadThreadTimes());
     ++published;
     if (truth_file.is_open() && !truth_line.empty()) {
       // The ground truth of the frame as published (its index may differ after a loop).
@@ -315,6 +315,7 @@ int RunCamera(const CommonOptions& common, const CameraOptions& o) {
   // writer, and how long dds_write took (etde-dds-bench parses these two lines).
   std::fprintf(stderr, "etde-camera: frame writer: %s\n",
                FormatWriterStats(ReadWriterStats(writer)).c_str());
+  writes.resize(static_cast<std::size_t>(std::min<std::uint64_t>(published, writes.size())));
   SummarizeWrites(writes);
   return 0;
 }

@@ -439,6 +439,7 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
           const std::string what = r.pipe_type == etde::PipeType::kElbow
                                        ? DescribeEstimate("elbow", *r.elbow)
                                        : DescribeEstimate("tee", *r.tee);
+          if (detections.size() >= 8) detections.erase(detections.begin());  // as shown
           detections.push_back("frame " + std::to_string(r.frame_index) + " @ " +
                                Fmt("%.2f m", r.odometer_m) + "  " + what);
         }
@@ -453,7 +454,8 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
                      plain);
         last_degraded = r.degraded;
       }
-      reports[r.frame_index] = r;
+      // Kept for --truth's summary only: a monitor on the surface runs for hours.
+      if (!o.truth.empty()) reports[r.frame_index] = r;
       last = r;
       if (own_health) own_health->RecordProcessing(static_cast<double>(MonotonicNs() - t0) * 1e-9);
     }

@@ -39,7 +39,8 @@ endif()
 
 # etde-dds-bench: DDS latency/loss/CPU of the component pipeline and the frame hop vs ddsperf.
 if(NOT ETDE_ONBOARD_ONLY)
-  add_executable(etde-dds-bench dds_bench.cc)
+  add_executable(etde-dds-bench dds_bench.cc src/child_process.cc src/soak.cc)
+  target_include_directories(etde-dds-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(etde-dds-bench PRIVATE etde_dds CLI11::CLI11 etde_warnings)
   target_compile_definitions(etde-dds-bench PRIVATE
     ETDE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" ETDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

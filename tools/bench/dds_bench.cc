@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -34,6 +35,9 @@
 #include <thread>
 #include <vector>
 
+#include "etde/bench/child_process.h"
+#include "etde/bench/percentiles.h"
+#include "etde/bench/soak.h"
 #include "etde/dds/clock.h"
 #include "etde/dds/convert.h"
 #include "etde/dds/loopback_config.h"
@@ -47,100 +51,19 @@
 namespace {
 
 using namespace etde::dds;
+using etde::bench::Child;
+using etde::bench::Percentiles;
+using etde::bench::ProcStat;
+using etde::bench::ReadProcStat;
+using etde::bench::Spawn;
+using etde::bench::Stop;
+using etde::bench::Summarize;
 
 std::string g_bin_dir;
 // The malloc settings every etde process gets from RetainFreedMemory (scheduling.h), as glibc
 // tunables for ddsperf: otherwise its tail measures first-touch page faults, not DDS.
 std::vector<std::string> g_ddsperf_env = {
     "GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=536870912"};
-
-struct Child {
-  pid_t pid = -1;
-  std::string name;
-};
-
-// Starts `exe` in its own process group, stdout and stderr to `log`, with our environment plus
-// `extra_env` ("NAME=VALUE"). It inherits our scheduling policy.
-Child Spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log,
-            const std::vector<std::string>& extra_env = {}) {
-  std::vector<std::string> argv_s = {exe};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_s = extra_env;
-  for (char** e = environ; *e != nullptr; ++e) env_s.emplace_back(*e);
-  std::vector<char*> envp;
-  for (auto& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setpgid(0, 0);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-      close(fd);
-    }
-    execve(exe.c_str(), argv.data(), envp.data());
-    _exit(127);
-  }
-  setpgid(pid, pid);
-  return {pid, exe.substr(exe.rfind('/') + 1)};
-}
-
-void Stop(std::vector<Child>& children) {
-  for (auto& c : children) kill(-c.pid, SIGTERM);
-  for (auto& c : children) {
-    for (int i = 0; i < 50; ++i) {
-      if (waitpid(c.pid, nullptr, WNOHANG) == c.pid) {
-        c.pid = -1;
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    if (c.pid > 0) {
-      kill(-c.pid, SIGKILL);
-      waitpid(c.pid, nullptr, 0);
-    }
-  }
-  children.clear();
-}
-
-// CPU seconds (utime + stime) and page faults (minor + major) of a process, /proc/<pid>/stat.
-struct ProcStat {
-  double cpu_s = 0;
-  double faults = 0;
-};
-ProcStat ReadProcStat(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto close = s.rfind(')');
-  if (close == std::string::npos) return {};
-  std::istringstream rest(s.substr(close + 2));
-  std::string field;
-  std::vector<std::string> f;
-  while (rest >> field) f.push_back(field);
-  if (f.size() < 13) return {};
-  // Fields 10, 12, 14, 15 of stat (minflt, majflt, utime, stime) are 7, 9, 11, 12 here.
-  return {(std::stod(f[11]) + std::stod(f[12])) / static_cast<double>(sysconf(_SC_CLK_TCK)),
-          std::stod(f[7]) + std::stod(f[9])};
-}
-
-struct Percentiles {
-  double p50 = 0, p99 = 0, max = 0;
-  std::size_t n = 0;
-};
-Percentiles Summarize(std::vector<double> v) {
-  Percentiles p;
-  p.n = v.size();
-  if (v.empty()) return p;
-  std::sort(v.begin(), v.end());
-  p.p50 = v[v.size() / 2];
-  p.p99 = v[std::min(v.size() - 1, (v.size() * 99) / 100)];
-  p.max = v.back();
-  return p;
-}
 
 // Where one frame's time went, each measured from the camera's publish_ns (taken right before
 // its dds_write) to when this process received: the pose estimate (frame hop + ETDE's pose),
@@ -779,6 +702,18 @@ int main(int argc, char** argv) {
                "camera, pose, relay; pig-aux: elbow, tee; surface: monitor) at each rate and "
                "print it against loopback with the tether's bytes per second; no frame hop");
   app.add_option("--domain", domain, "DDS domain id (default: random)");
+  std::string soak;
+  etde::bench::SoakOptions soak_options;
+  app.add_option("--soak", soak,
+                 "instead of the tables above: the soak, the whole pipeline (camera, pose, elbow, "
+                 "tee, monitor) at 30 Hz for DURATION (120, 2m, 1h), sampled every "
+                 "--soak-interval: RSS, fds, threads, CPU per process, latency, lost and "
+                 "degraded; exit 1 on growth after the first interval, varying fds or threads, "
+                 "an exited process or a lost frame (soak.h)");
+  app.add_option("--soak-interval", soak_options.interval_s,
+                 "seconds per soak sample (default 60)");
+  app.add_option("--soak-rss-mb", soak_options.rss_growth_mb,
+                 "bound on each process's RSS growth after the first interval, MB (default 1)");
   app.add_flag("--pong", pong, "internal: the echo side of the frame hop");
   app.add_flag("--pong-report", pong_report, "internal: with --pong, echo reports, not frames");
   app.add_option("--security", security,
@@ -820,6 +755,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "etde-dds-bench: domain %d, %s, scheduling %s, logs in %s\n", domain,
                  config.uri.c_str(), sched_note.c_str(), logs.c_str());
     InstallStopHandlers();
+    if (!soak.empty()) {
+      soak_options.duration_s = etde::bench::ParseDuration(soak);
+      soak_options.domain = domain;
+      soak_options.warmup_s = warmup_s;
+      soak_options.bin_dir = g_bin_dir;
+      soak_options.logs = logs + "/soak-" + std::to_string(getpid());
+      std::filesystem::create_directories(soak_options.logs);
+      soak_options.scenario = std::string(ETDE_SOURCE_DIR) + "/config/scenarios/prototype.yaml";
+      soak_options.sched = sched_note;
+      return etde::bench::RunSoak(soak_options);
+    }
     std::vector<PipelineResult> results;
     if (!skip_pipeline) {
       for (std::size_t i = 0; i < rates.size(); ++i) {

@@ -29,6 +29,7 @@
 #include "etde/dds/qos.h"
 #include "etde/dds/reader_waitset.h"
 #include "etde/dds/signals.h"
+#include "etde/io/crash_safe_output.h"
 #include "etde/io/errors.h"
 #include "etde/offline/report_json.h"
 #include "etde/params.h"
@@ -93,10 +94,7 @@ class EventLog {
   void Write(Json event, bool plain) {
     event["t"] = static_cast<double>(RealtimeNs()) * 1e-9;
     const std::string line = event.dump();
-    if (file_.is_open()) {
-      file_ << line << '\n';
-      file_.flush();
-    }
+    if (file_.is_open()) etde::io::WriteLineFlushed(file_, line);  // line-complete
     if (plain) std::printf("event %s\n", line.c_str());
   }
 
@@ -423,8 +421,8 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
         // Camera publish -> here (CLOCK_REALTIME on both: same host, or PTP/NTP across boards).
         j["latency_ms"] = latency_ms;
         j["received_ns"] = RealtimeNs();
-        reports_file << j.dump() << '\n';
-        reports_file.flush();  // a line per report as it arrives (others follow the file)
+        // A line per report as it arrives (others follow the file), line-complete.
+        etde::io::WriteLineFlushed(reports_file, j.dump());
       }
       if (r.pipe_type != last_type) {
         Json e = {{"event", r.pipe_type == etde::PipeType::kStraight ? "feature_end" : "detected"},
@@ -509,8 +507,7 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
       preview.points = p.points.size();
       preview.band_points = p.band_points;
       if (preview_file.is_open()) {
-        preview_file << etde::offline::PreviewToJson(p).dump() << '\n';
-        preview_file.flush();
+        etde::io::WriteLineFlushed(preview_file, etde::offline::PreviewToJson(p).dump());
       }
     }
     if (own_health) own_health->Poll();

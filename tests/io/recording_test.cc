@@ -182,6 +182,7 @@ TEST_F(TempDir, ReadReusesThePointBuffer) {
     RecordingWriter writer(dir_);
     writer.Write(MakeFrame(16, 12, 0));
     writer.Write(MakeFrame(16, 12, 1));
+    writer.Close();
   }
   RecordingReader reader(dir_);
   Frame frame;
@@ -192,14 +193,41 @@ TEST_F(TempDir, ReadReusesThePointBuffer) {
   EXPECT_EQ(frame.meta.index, 1u);
 }
 
-TEST_F(TempDir, RowsAreOnDiskBeforeClose) {
+TEST_F(TempDir, ARecordingIsCompleteOnlyAfterClose) {
   RecordingWriter writer(dir_);
   writer.Write(MakeFrame(4, 3, 0));
   writer.Write(MakeFrame(4, 3, 1));
-  // Not closed: a reader (another process after a crash) already sees both frames.
+  // Not closed (a recorder that crashed or was killed now): both frames and their rows are on
+  // disk, but a reader (another process) refuses the recording, saying why.
+  EXPECT_TRUE(fs::exists(dir_ / "frame_000001.pcd"));
+  EXPECT_FALSE(fs::exists(dir_ / "frame_000001.pcd.partial"));
+  EXPECT_FALSE(fs::exists(dir_ / "frames.csv"));
+  EXPECT_THAT(IoErrorOf([&] { RecordingReader reader(dir_); }),
+              HasSubstr("incomplete recording: frames.csv.partial but no frames.csv"));
+  writer.Close();
   RecordingReader reader(dir_);
   EXPECT_EQ(reader.size(), 2u);
-  EXPECT_FALSE(fs::exists(dir_ / "frame_000001.pcd.partial"));
+  EXPECT_FALSE(fs::exists(dir_ / "frames.csv.partial"));
+}
+
+TEST_F(TempDir, AWriterDestroyedWithoutCloseLeavesAnIncompleteRecording) {
+  {
+    RecordingWriter writer(dir_);
+    writer.Write(MakeFrame(4, 3, 0));
+  }  // as when an exception unwinds the recorder
+  EXPECT_THAT(IoErrorOf([&] { RecordingReader reader(dir_); }), HasSubstr("incomplete recording"));
+}
+
+TEST_F(TempDir, RecordingAgainRemovesTheOldFramesCsvFirst) {
+  {
+    RecordingWriter writer(dir_);
+    writer.Write(MakeFrame(4, 3, 0));
+    writer.Close();
+  }
+  RecordingWriter again(dir_);
+  again.Write(MakeFrame(4, 3, 0));
+  // Until the new recording is closed, the old frames.csv must not make it look complete.
+  EXPECT_THAT(IoErrorOf([&] { RecordingReader reader(dir_); }), HasSubstr("incomplete recording"));
 }
 
 TEST_F(TempDir, WriterRejectsNonIncreasingIndex) {
@@ -249,6 +277,7 @@ TEST_F(TempDir, WritingInOpticalStoresOpticalAndReadsBackCamera) {
   {
     RecordingWriter writer(dir_, CloudFormat::kPly, PointFrame::kOptical);
     writer.Write(camera);
+    writer.Close();
   }
   Frame raw;
   ReadCloudFile(dir_ / "frame_000000.ply", raw);

@@ -13,3 +13,7 @@ add_test(NAME resilience_soak_2min
          COMMAND etde-dds-bench --soak 2m --soak-interval 60 --soak-rss-mb 1)
 set_tests_properties(resilience_soak_2min PROPERTIES LABELS "dds;soak" RUN_SERIAL TRUE
                      TIMEOUT 300)
+
+# Nothing half-written: etde-sim and etde-offline killed mid-write.
+etde_dds_integration_test(test_resilience_half_written half_written_test.cc etde_io
+                          nlohmann_json::nlohmann_json GTest::gmock)

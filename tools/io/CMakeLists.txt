@@ -11,6 +11,7 @@ add_library(etde_io
   src/cloud_file.cc
   src/pcd_codec.cc
   src/recording.cc
+  src/crash_safe_output.cc
 )
 target_include_directories(etde_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(etde_io

@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 
+#include "etde/io/crash_safe_output.h"
 #include "etde/io/errors.h"
 #include "etde/params.h"
 
@@ -360,10 +361,7 @@ std::vector<std::filesystem::path> WritePlots(const std::vector<RunRecord>& runs
   if (ec) throw io::IoError(dir.string() + ": cannot create the plot folder: " + ec.message());
   std::vector<std::filesystem::path> written;
   auto write = [&](const std::filesystem::path& file, const std::string& text) {
-    std::ofstream out(file);
-    out << text;
-    out.close();
-    if (!out) throw io::IoError(file.string() + ": cannot write the plot");
+    io::WriteCompleteOrAbsent(file, text);  // a killed etde-eval leaves no half plot
     written.push_back(file);
   };
   std::map<std::string, std::vector<const RunRecord*>> groups;

@@ -8,6 +8,7 @@
 #include <set>
 #include <utility>
 
+#include "etde/io/crash_safe_output.h"
 #include "etde/io/errors.h"
 #include "etde/params.h"
 
@@ -211,8 +212,9 @@ nlohmann::ordered_json TrackedToJson(const TrackedResult& r) {
 
 void WriteFramesCsv(const std::vector<RunRecord>& runs, const MetricOptions& options,
                     const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw io::IoError(path + ": cannot write the frames CSV");
+  // Complete or absent (crash_safe_output.h): written as PATH.partial, renamed at the end.
+  std::ofstream out(io::PartialPath(path));
+  if (!out) throw io::IoError(io::PartialPath(path).string() + ": cannot write the frames CSV");
   auto opt = [](std::optional<double> v, double scale = 1.0) {
     return v ? fmt::format("{:.9g}", *v * scale) : std::string();
   };
@@ -248,7 +250,9 @@ void WriteFramesCsv(const std::vector<RunRecord>& runs, const MetricOptions& opt
       out << '\n';
     }
   }
-  if (!out) throw io::IoError(path + ": write failed");
+  out.close();
+  if (!out) throw io::IoError(io::PartialPath(path).string() + ": write failed");
+  io::CommitPartial(path);
 }
 
 }  // namespace etde::eval

@@ -7,6 +7,7 @@
 #include <string>
 #include <system_error>
 
+#include "etde/io/crash_safe_output.h"
 #include "etde/io/errors.h"
 #include "number_text.h"
 
@@ -56,7 +57,10 @@ RecordingWriter::RecordingWriter(fs::path dir, CloudFormat format, PointFrame fr
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) throw IoError(dir_.string() + ": cannot create the recording directory: " + ec.message());
-  const fs::path csv = dir_ / kCsvName;
+  // frames.csv is written as frames.csv.partial and renamed by Close(): a recording is complete
+  // exactly when frames.csv exists. A stale frames.csv from an earlier recording goes first.
+  fs::remove(dir_ / kCsvName, ec);
+  const fs::path csv = PartialPath(dir_ / kCsvName);
   csv_.open(csv, std::ios::binary | std::ios::trunc);
   if (!csv_) throw IoError(csv.string() + ": cannot create the file");
   csv_ << "index,file,odometer_m,gravity_x,gravity_y,gravity_z,stamp_ns\n";
@@ -69,7 +73,7 @@ RecordingWriter::~RecordingWriter() {
 }
 
 void RecordingWriter::Write(const Frame& frame) {
-  const fs::path csv = dir_ / kCsvName;
+  const fs::path csv = PartialPath(dir_ / kCsvName);
   if (!csv_.is_open()) throw IoError(csv.string() + ": the recording is already closed");
   if (frames_written_ > 0 && frame.meta.index <= last_index_) {
     throw IoError(dir_.string() + ": frame index " + std::to_string(frame.meta.index) +
@@ -88,13 +92,8 @@ void RecordingWriter::Write(const Frame& frame) {
   }
   const std::string name = FrameFileName(frame.meta.index, format_);
   const fs::path target = dir_ / name;
-  const fs::path temporary = dir_ / (name + ".partial");
-  WriteCloudFile(temporary, *stored, format_);
-  std::error_code ec;
-  fs::rename(temporary, target, ec);
-  if (ec)
-    throw IoError(target.string() + ": cannot rename from " + temporary.string() + ": " +
-                  ec.message());
+  WriteCloudFile(PartialPath(target), *stored, format_);
+  CommitPartial(target);
 
   csv_ << frame.meta.index << ',' << name << ',' << detail::FormatNumber(frame.meta.odometer_m)
        << ',' << detail::FormatNumber(gravity.x()) << ',' << detail::FormatNumber(gravity.y())
@@ -112,7 +111,8 @@ void RecordingWriter::Write(const Frame& frame) {
 void RecordingWriter::Close() {
   if (!csv_.is_open()) return;
   csv_.close();
-  if (!csv_) throw IoError((dir_ / kCsvName).string() + ": cannot close the file");
+  if (!csv_) throw IoError(PartialPath(dir_ / kCsvName).string() + ": cannot close the file");
+  CommitPartial(dir_ / kCsvName);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -123,6 +123,11 @@ RecordingReader::RecordingReader(fs::path dir, PointFrame frame)
   std::error_code ec;
   if (!fs::is_directory(dir_, ec))
     throw IoError(dir_.string() + ": not a recording directory (no such directory)");
+  if (!fs::exists(csv, ec) && fs::exists(PartialPath(csv), ec)) {
+    throw IoError(dir_.string() +
+                  ": incomplete recording: frames.csv.partial but no frames.csv (the recorder "
+                  "stopped before its last frame and frames.csv were written); record it again");
+  }
   std::ifstream in(csv, std::ios::binary);
   if (!in) throw IoError(csv.string() + ": cannot open (a recording directory needs frames.csv)");
 

@@ -15,6 +15,7 @@
 #include "etde/estimates.h"
 #include "etde/frame.h"
 #include "etde/io/config.h"
+#include "etde/io/crash_safe_output.h"
 #include "etde/io/errors.h"
 #include "etde/io/recording.h"
 #include "etde/offline/report_json.h"
@@ -47,6 +48,8 @@ class Progress {
 };
 
 int Run(int argc, char** argv) {
+  // stdout is line-complete (crash_safe_output.h): C++ streams only, a write per line.
+  std::ios::sync_with_stdio(false);
   CLI::App app{
       "Runs the RT-ETDE pipeline over a recording and prints one JSON object per frame on "
       "stdout (JSON Lines, docs/conventions.md \"Offline results\"). Unknown parameters are null; "
@@ -97,10 +100,11 @@ int Run(int argc, char** argv) {
   for (std::size_t i = 0; i < reader.size(); ++i) {
     reader.Read(i, frame);
     const etde::FrameReport& report = pipeline.Process(frame);
-    std::cout << etde::offline::ReportToJsonLine(report, pipeline.tracks()) << '\n';
+    etde::io::WriteLineFlushed(std::cout,
+                               etde::offline::ReportToJsonLine(report, pipeline.tracks()));
     if (preview_file.is_open() &&
         sampler.Sample(frame, report.pose, pipeline.pose_range().etde_near_m, preview)) {
-      preview_file << etde::offline::PreviewToJson(preview).dump() << '\n';
+      etde::io::WriteLineFlushed(preview_file, etde::offline::PreviewToJson(preview).dump());
     }
     if (!report.pose.ok()) ++pose_failures;
     if (!quiet) {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "etde/io/config.h"
+#include "etde/io/crash_safe_output.h"
 #include "etde/io/errors.h"
 #include "etde/io/recording.h"
 #include "etde/sim/ground_truth_json.h"
@@ -116,9 +117,7 @@ int Run(const fs::path& scenario_file, const fs::path& out, const std::vector<st
                            {"speed_m_s", scenario.trajectory.speed_m_s},
                            {"run_length_m", sim.run_length_m()},
                            {"frame", frame_name}};
-    std::ofstream info_file(out / "simulation.json");
-    info_file << info.dump(2) << "\n";
-    if (!info_file) throw etde::io::IoError((out / "simulation.json").string() + ": cannot write");
+    etde::io::WriteCompleteOrAbsent(out / "simulation.json", info.dump(2) + "\n");
   }
   Progress progress(count);
   for (std::uint64_t k = 0; k < count; ++k) {
@@ -131,6 +130,8 @@ int Run(const fs::path& scenario_file, const fs::path& out, const std::vector<st
   truth_file.flush();
   if (!truth_file)
     throw etde::io::IoError((out / "ground_truth.jsonl").string() + ": write failed");
+  // Last: frames.csv appears (the recording is complete) once every frame and the ground truth
+  // are on disk.
   writer.Close();
   if (!quiet) {
     std::cerr << "etde-sim: wrote " << count << " frames to " << out.string() << "\n";

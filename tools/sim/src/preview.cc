@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "etde/io/crash_safe_output.h"
 #include "etde/io/errors.h"
 
 namespace etde::sim {
@@ -44,9 +45,12 @@ class Canvas {
   std::vector<Rgb> pixels_;
 };
 
+// Written as FILE.partial and renamed when complete (crash_safe_output.h).
 void WritePng(const Canvas& canvas, const std::filesystem::path& file, const std::string& title) {
-  std::unique_ptr<FILE, int (*)(FILE*)> fp(std::fopen(file.string().c_str(), "wb"), &std::fclose);
-  if (!fp) throw io::IoError(file.string() + ": cannot open for writing");
+  const std::filesystem::path partial = io::PartialPath(file);
+  std::unique_ptr<FILE, int (*)(FILE*)> fp(std::fopen(partial.string().c_str(), "wb"),
+                                           &std::fclose);
+  if (!fp) throw io::IoError(partial.string() + ": cannot open for writing");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (png == nullptr || info == nullptr) {
@@ -76,6 +80,8 @@ void WritePng(const Canvas& canvas, const std::filesystem::path& file, const std
   }
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
+  if (std::fclose(fp.release()) != 0) throw io::IoError(partial.string() + ": cannot write");
+  io::CommitPartial(file);
 }
 
 }  // namespace

@@ -27,7 +27,9 @@ std::string_view PointFrameName(PointFrame frame);
 
 // Writes frames into `dir` (created if needed). Each Write stores the cloud file (written to a
 // temporary name, then renamed, so a crash never leaves a truncated frame behind) and then
-// appends and flushes its frames.csv row, so a crash loses at most the frame being written.
+// appends and flushes its row to frames.csv.partial; Close() renames that to frames.csv. A
+// recording is complete exactly when frames.csv exists: one whose writer crashed, was killed or
+// was destroyed without Close() has frames.csv.partial only, and RecordingReader refuses it.
 // Files are named by frame.meta.index, which must increase from one Write to the next.
 class RecordingWriter {
  public:
@@ -39,7 +41,9 @@ class RecordingWriter {
 
   // `frame` is in the camera frame. Throws IoError.
   void Write(const Frame& frame);
-  // Closes frames.csv (throws IoError if that fails). Called by the destructor otherwise.
+  // After the last frame: closes frames.csv.partial and renames it to frames.csv, marking the
+  // recording complete (throws IoError if that fails). The destructor only closes the file: a
+  // writer unwound by an exception leaves an incomplete recording.
   void Close();
 
   std::size_t frames_written() const { return frames_written_; }
@@ -55,8 +59,9 @@ class RecordingWriter {
 };
 
 // Reads a recording directory one frame at a time. frames.csv is read and checked in the
-// constructor (header row, columns found by name, numbers, gravity, that each file exists);
-// the cloud files are read on demand by Read().
+// constructor (header row, columns found by name, numbers, gravity, that each file exists; an
+// incomplete recording, frames.csv.partial without frames.csv, is refused saying so); the cloud
+// files are read on demand by Read().
 class RecordingReader {
  public:
   // Throws IoError naming frames.csv, the line and the column of the first problem.

@@ -28,6 +28,7 @@
 #include "etde/dds/participant.h"
 #include "etde/dds/qos.h"
 #include "etde/dds/reader_waitset.h"
+#include "etde/dds/scheduling.h"
 #include "etde/dds/signals.h"
 #include "etde/io/crash_safe_output.h"
 #include "etde/io/errors.h"
@@ -346,6 +347,8 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
     if (!preview_file) throw etde::io::IoError(o.preview + ": cannot write the preview");
   }
 
+  RetainFreedMemory();  // reports, tracks and previews from a heap touched once (scheduling.h)
+  PrefaultHeap(16u * 1024 * 1024);
   Participant participant(common.Domain(), FramePeriod(params));
   const dds_entity_t report_reader = participant.CreateReader(Topic::kReport);
   const dds_entity_t health_reader = participant.CreateReader(Topic::kHealth);

@@ -17,6 +17,7 @@
 #include "etde/dds/qos.h"
 #include "etde/dds/reader_waitset.h"
 #include "etde/dds/report_assembler.h"
+#include "etde/dds/scheduling.h"
 #include "etde/dds/signals.h"
 #include "etde/feature_aware_pose.h"
 #include "etde/feature_tracker.h"
@@ -92,15 +93,18 @@ int RunPose(const CommonOptions& options) {
   InstallStopHandlers();
   const double period_s = FramePeriod(params);
 
+  // Frames arrive as Cyclone's reassembled samples, our wire copy and the Frame: ~6 frame-sized
+  // buffers, touched before the first (scheduling.h).
+  RetainFreedMemory();
+  PrefaultHeap(64u * 1024 * 1024);
   Participant participant(options.Domain(), period_s);
   const dds_entity_t frame_reader = participant.CreateReader(Topic::kFrame);
   const dds_entity_t elbow_reader = participant.CreateReader(Topic::kElbowEstimate);
   const dds_entity_t tee_reader = participant.CreateReader(Topic::kTeeEstimate);
   const Writers writers{
-      participant.CreateWriter(Topic::kPose), participant.CreateWriter(Topic::kElbowWork),
+      participant.CreateWriter(Topic::kPose),    participant.CreateWriter(Topic::kElbowWork),
       participant.CreateWriter(Topic::kTeeWork), participant.CreateWriter(Topic::kReport),
-      participant.CreateWriter(Topic::kFeature),
-      participant.CreateWriter(Topic::kPreview)};
+      participant.CreateWriter(Topic::kFeature), participant.CreateWriter(Topic::kPreview)};
   HealthReporter health(participant, "pose");
   health.Watch(frame_reader, true, "frames");
   health.Watch(elbow_reader, true, "EDE estimates");

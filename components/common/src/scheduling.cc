@@ -94,6 +94,7 @@ void RetainFreedMemory() {
     return;
   mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
   mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
+  mallopt(M_ARENA_MAX, 1);  // before Cyclone's threads exist (scheduling.h)
 }
 
 void PrefaultHeap(std::size_t bytes) {

@@ -123,6 +123,11 @@ int RunSoak(const SoakOptions& o) {
         if (have_last && msg.frame_index > last_index + 1) {
           const std::uint64_t gap = msg.frame_index - last_index - 1;
           (now - t_first < warmup_ns ? window.warmup_lost : window.lost) += gap;
+          std::fprintf(
+              stderr, "  soak: %llu frame(s) lost (%llu..%llu), %.1f s after the first report\n",
+              static_cast<unsigned long long>(gap), static_cast<unsigned long long>(last_index + 1),
+              static_cast<unsigned long long>(msg.frame_index - 1),
+              static_cast<double>(now - t_first) * 1e-9);
         } else if (have_last && msg.frame_index <= last_index) {
           ++window.restarts;  // a component restarted the stream: not expected in a soak
         }

@@ -13,6 +13,7 @@
 #include "etde/dds/participant.h"
 #include "etde/dds/qos.h"
 #include "etde/dds/reader_waitset.h"
+#include "etde/dds/scheduling.h"
 #include "etde/dds/signals.h"
 
 namespace etde::dds {
@@ -30,6 +31,8 @@ int RunEstimatorProcess(const CommonOptions& options) {
   const std::string component = Path::kComponent;
   const std::string publishing = "publishing a " + component + " estimate";
 
+  RetainFreedMemory();  // work items and estimates from a heap touched once (scheduling.h)
+  PrefaultHeap(16u * 1024 * 1024);
   Participant participant(options.Domain(), FramePeriod(params));
   const dds_entity_t work_reader = participant.CreateReader(Path::kWorkTopic);
   const dds_entity_t estimate_writer = participant.CreateWriter(Path::kEstimateTopic);

@@ -45,7 +45,11 @@ int ApplySchedulingErrno(const Scheduling& s, pid_t pid = 0);
 // frames a buffer comes back from the kernel as fresh pages: 1200 first-touch page faults, which
 // measured 20-30 ms inside one dds_write on this VM (etde-dds-bench: page faults per frame).
 // mallopt: M_MMAP_THRESHOLD 32 MiB (glibc's maximum; frames come from the heap, not mmap) and
-// M_TRIM_THRESHOLD 512 MiB (the heap is never trimmed). Called by every Participant.
+// M_TRIM_THRESHOLD 512 MiB (the heap is never trimmed), M_ARENA_MAX 1 (one heap for every
+// thread: Cyclone's receive threads would otherwise get arenas of their own, whose resident set
+// grows for minutes as frame-sized and small buffers interleave, ~12 MB in etde-pose over the
+// first 8 minutes of etde-dds-bench --soak, out of reach of PrefaultHeap). Called by every
+// Participant, before Cyclone starts its threads.
 // ETDE_GLIBC_MALLOC=1 in the environment skips it (to measure its effect: etde-dds-bench
 // --glibc-malloc).
 void RetainFreedMemory();
@@ -53,7 +57,9 @@ void RetainFreedMemory();
 // Grows the calling thread's heap by `bytes` and touches every page once, then frees it: with
 // RetainFreedMemory in effect the memory stays mapped and later frame-sized allocations reuse
 // it instead of faulting in fresh pages when the heap first grows to its working size (seen as
-// one 20-30 ms dds_write a second or three into a run). etde-camera does this for ~10 frames.
+// one 20-30 ms dds_write a second or three into a run), and the resident set is at its working
+// size from the start (etde-dds-bench --soak judges growth after the first minute). etde-camera
+// does this for ~10 frames, etde-pose for its frame buffers, EDE, TDE and the monitor for theirs.
 void PrefaultHeap(std::size_t bytes);
 
 // Where the calling thread's time went so far: on a CPU and runnable but waiting for one, ns

@@ -59,6 +59,13 @@ std::string OfflineError(const std::string& recording, const std::string& dir, i
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+// `command` through the shell, which exec's it (the signal reaches it) at normal scheduling:
+// ProcessGroup gives its children SCHED_FIFO, under which a writer could finish before this
+// (normal-priority) test gets the CPU to kill it.
+std::vector<std::string> Unprivileged(const std::string& command) {
+  return {"/bin/sh", "-c", "exec chrt --other 0 " + command};
+}
+
 class KilledSim : public ::testing::TestWithParam<int> {};
 
 TEST_P(KilledSim, LeavesARecordingEveryReaderRefuses) {
@@ -66,12 +73,13 @@ TEST_P(KilledSim, LeavesARecordingEveryReaderRefuses) {
   const std::string dir = TempDir(std::string("killed_sim_") + (sig == SIGKILL ? "kill" : "int"));
   const std::string recording = dir + "/recording";
   ProcessGroup procs;
-  // 6 m at 10 Hz: 600 frames of 320 x 240, far more than are written before the kill.
+  // 6 m at 10 Hz: ~120 frames of 320 x 240, far more than are written before the kill.
   const pid_t sim =
-      procs.Start("etde-sim",
-                  {SourceDir() + "/config/scenarios/prototype.yaml", recording, "--from", "0",
-                   "--to", "6", "-q", "--set", "camera.width=320", "--set", "camera.height=240"},
-                  dir + "/sim.log");
+      procs.StartCommand(Unprivileged(BinDir() + "/etde-sim " + SourceDir() +
+                                      "/config/scenarios/prototype.yaml " + recording +
+                                      " --from 0 --to 6 -q --set camera.width=320 --set "
+                                      "camera.height=240"),
+                         dir + "/sim.log");
   ASSERT_TRUE(WaitFor([&] { return CountFrameFiles(recording) >= 5; }, 60.0))
       << "etde-sim wrote no frames; see " << dir << "/sim.log";
   procs.Kill(sim, sig);
@@ -137,11 +145,9 @@ TEST_P(KilledOffline, LeavesWholeLinesOnly) {
 
   ProcessGroup procs;
   const std::string out = dir + "/offline.jsonl", preview = dir + "/preview.jsonl";
-  // exec: the shell becomes etde-offline, so the signal reaches it.
   const pid_t offline =
-      procs.StartCommand({"/bin/sh", "-c",
-                          "exec " + BinDir() + "/etde-offline --quiet --preview " + preview + " " +
-                              recording + " >" + out},
+      procs.StartCommand(Unprivileged(BinDir() + "/etde-offline --quiet --preview " + preview +
+                                      " " + recording + " >" + out),
                          dir + "/offline.log");
   bool whole = true;
   ASSERT_TRUE(WaitFor([&] { return Lines(out, &whole).size() >= 5; }, 60.0))

@@ -1,9 +1,9 @@
 // What a crash, a kill or Ctrl-C may leave of an output file (docs/conventions.md, "Output
 // files"). Two kinds:
 //   complete or absent: tables, plots, CSVs, PNGs, simulation.json, a recording's frames.csv.
-//     The writer writes PATH.partial and renames it over PATH when the last byte is written, so
-//     no reader ever opens a half-written PATH; one killed before the rename leaves
-//     PATH.partial, whose name says it is incomplete.
+//     The writer writes path.partial and renames it over path when the last byte is written, so
+//     no reader ever opens a half-written path; one killed before the rename leaves
+//     path.partial, whose name says it is incomplete.
 //   line-complete: JSON Lines that stream by design (etde-offline's stdout and --preview,
 //     etde-monitor's --events, --reports and --preview). Each line goes out with its newline in
 //     one write and is flushed, so a killed writer leaves whole lines only; whether the run
@@ -17,7 +17,7 @@
 
 namespace etde::io {
 
-// PATH.partial: where a file is written before it is complete.
+// path.partial: where a file is written before it is complete.
 std::filesystem::path PartialPath(const std::filesystem::path& path);
 
 // Renames PartialPath(path) over `path` (atomic within a file system). Throws IoError.

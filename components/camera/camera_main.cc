@@ -219,7 +219,7 @@ class FrameFeed {
 // What the publish loop did: the frames published, and how long each dds_write took.
 struct PublishStats {
   std::uint64_t published = 0;
-  std::vector<WriteProbe> writes;  // the first 2^20 writes
+  std::vector<WriteProbe> writes;  // the last kWriteProbes writes (a ring while publishing)
 };
 
 // Publishes the feed's frames on `writer` at `rate` until it ends or a stop is requested;
@@ -227,7 +227,11 @@ struct PublishStats {
 PublishStats PublishLoop(FrameFeed& feed, dds_entity_t writer, HealthReporter& health, double rate,
                          const std::string& sensor_id, std::ofstream& truth_file) {
   PublishStats stats;
-  stats.writes.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(feed.total(), 1u << 20)));
+  // How long each dds_write took: the last kWriteProbes writes, in a ring allocated and touched
+  // here, so that memory stays flat however long the camera runs (etde-dds-bench --soak).
+  constexpr std::uint64_t kWriteProbes = 8192;
+  stats.writes.resize(static_cast<std::size_t>(
+      std::max<std::uint64_t>(1, std::min<std::uint64_t>(feed.total(), kWriteProbes))));
   std::string truth_line;
   etde_msg_PointCloudFrame msg{};
   const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
@@ -248,9 +252,8 @@ PublishStats PublishLoop(FrameFeed& feed, dds_entity_t writer, HealthReporter& h
     const std::int64_t w0 = MonotonicNs();
     Check(dds_write(writer, &msg), "publishing a frame");
     const std::int64_t w1 = MonotonicNs();
-    if (stats.writes.size() < stats.writes.capacity()) {
-      stats.writes.push_back(WriteProbe::Between(n, w0, w1, before, ReadThreadTimes()));
-    }
+    stats.writes[n % stats.writes.size()] =
+        WriteProbe::Between(n, w0, w1, before, ReadThreadTimes());
     ++stats.published;
     if (truth_file.is_open() && !truth_line.empty()) {
       // The ground truth of the frame as published (its index may differ after a loop).
@@ -260,6 +263,8 @@ PublishStats PublishLoop(FrameFeed& feed, dds_entity_t writer, HealthReporter& h
     health.RecordProcessing(static_cast<double>(MonotonicNs() - t1) * 1e-9);
     health.Poll();
   }
+  stats.writes.resize(
+      static_cast<std::size_t>(std::min<std::uint64_t>(stats.published, stats.writes.size())));
   return stats;
 }
 

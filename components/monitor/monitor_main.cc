@@ -28,8 +28,10 @@
 #include "etde/dds/participant.h"
 #include "etde/dds/qos.h"
 #include "etde/dds/reader_waitset.h"
+#include "etde/dds/scheduling.h"
 #include "etde/dds/signals.h"
 #include "etde/io/cli.h"
+#include "etde/io/crash_safe_output.h"
 #include "etde/io/errors.h"
 #include "etde/offline/report_json.h"
 #include "etde/params.h"
@@ -96,10 +98,7 @@ class EventLog {
     // A peer's strings (component names, details) need not be UTF-8: replaced, not thrown
     // on (found by tests/fuzz, target dds_sample: a Health sample stopped the monitor).
     const std::string line = event.dump(-1, ' ', false, Json::error_handler_t::replace);
-    if (file_.is_open()) {
-      file_ << line << '\n';
-      file_.flush();
-    }
+    if (file_.is_open()) etde::io::WriteLineFlushed(file_, line);  // line-complete
     if (plain) std::printf("event %s\n", line.c_str());
   }
 
@@ -351,6 +350,8 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
     if (!preview_file) throw etde::io::IoError(o.preview + ": cannot write the preview");
   }
 
+  RetainFreedMemory();  // reports, tracks and previews from a heap touched once (scheduling.h)
+  PrefaultHeap(16u * 1024 * 1024);
   Participant participant(common.Domain(), FramePeriod(params));
   const dds_entity_t report_reader = participant.CreateReader(Topic::kReport);
   const dds_entity_t health_reader = participant.CreateReader(Topic::kHealth);
@@ -426,8 +427,8 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
         // Camera publish -> here (CLOCK_REALTIME on both: same host, or PTP/NTP across boards).
         j["latency_ms"] = latency_ms;
         j["received_ns"] = RealtimeNs();
-        reports_file << j.dump() << '\n';
-        reports_file.flush();  // a line per report as it arrives (others follow the file)
+        // A line per report as it arrives (others follow the file), line-complete.
+        etde::io::WriteLineFlushed(reports_file, j.dump());
       }
       if (r.pipe_type != last_type) {
         Json e = {{"event", r.pipe_type == etde::PipeType::kStraight ? "feature_end" : "detected"},
@@ -442,6 +443,7 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
           const std::string what = r.pipe_type == etde::PipeType::kElbow
                                        ? DescribeEstimate("elbow", *r.elbow)
                                        : DescribeEstimate("tee", *r.tee);
+          if (detections.size() >= 8) detections.erase(detections.begin());  // as shown
           detections.push_back("frame " + std::to_string(r.frame_index) + " @ " +
                                Fmt("%.2f m", r.odometer_m) + "  " + what);
         }
@@ -456,7 +458,8 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
                      plain);
         last_degraded = r.degraded;
       }
-      reports[r.frame_index] = r;
+      // Kept for --truth's summary only: a monitor on the surface runs for hours.
+      if (!o.truth.empty()) reports[r.frame_index] = r;
       last = r;
       if (own_health) own_health->RecordProcessing(static_cast<double>(MonotonicNs() - t0) * 1e-9);
     }
@@ -510,8 +513,7 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
       preview.points = p.points.size();
       preview.band_points = p.band_points;
       if (preview_file.is_open()) {
-        preview_file << etde::offline::PreviewToJson(p).dump() << '\n';
-        preview_file.flush();
+        etde::io::WriteLineFlushed(preview_file, etde::offline::PreviewToJson(p).dump());
       }
     }
     if (own_health) own_health->Poll();

@@ -18,6 +18,7 @@
 #include "etde/dds/qos.h"
 #include "etde/dds/reader_waitset.h"
 #include "etde/dds/report_assembler.h"
+#include "etde/dds/scheduling.h"
 #include "etde/dds/signals.h"
 #include "etde/dds/writer_stats.h"
 #include "etde/feature_aware_pose.h"
@@ -141,6 +142,10 @@ int RunPose(const CommonOptions& options, const std::string& stage_log) {
   InstallStopHandlers();
   const double period_s = FramePeriod(params);
 
+  // Frames arrive as Cyclone's reassembled samples, our wire copy and the Frame: ~6 frame-sized
+  // buffers, touched before the first (scheduling.h).
+  RetainFreedMemory();
+  PrefaultHeap(64u * 1024 * 1024);
   Participant participant(options.Domain(), period_s);
   const dds_entity_t frame_reader = participant.CreateReader(Topic::kFrame);
   const dds_entity_t elbow_reader = participant.CreateReader(Topic::kElbowEstimate);

@@ -20,8 +20,8 @@ namespace etde {
 // separate into a 2×2 system for the centre.
 class KasaCircleSums {
  public:
-  explicit KasaCircleSums(const Eigen::Vector2d& origin = Eigen::Vector2d::Zero())
-      : origin_(origin) {}
+  KasaCircleSums() = default;  // sums about the origin
+  explicit KasaCircleSums(const Eigen::Vector2d& origin) : origin_(origin) {}
 
   void Add(const Eigen::Vector2d& p) {
     const double x = p.x() - origin_.x(), y = p.y() - origin_.y(), q = x * x + y * y;
@@ -46,7 +46,7 @@ class KasaCircleSums {
   static constexpr double kMinSpreadRatio = 1e-10;
 
  private:
-  Eigen::Vector2d origin_;
+  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   int count_ = 0;
   double sx_ = 0.0, sy_ = 0.0, sxx_ = 0.0, sxy_ = 0.0, syy_ = 0.0;
   double sq_ = 0.0, sqx_ = 0.0, sqy_ = 0.0;  // Σq, Σq·x, Σq·y with q = x² + y²

@@ -5,7 +5,7 @@
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/ DESTINATION config)
 install(FILES README.md hosts.yaml cyclonedds-loopback.xml cyclonedds-loopback-nomin.xml
               fastdds-loopback.xml DESTINATION deploy)
-install(PROGRAMS etde-pig.sh DESTINATION deploy)
+install(PROGRAMS etde-pig.sh socket-buffers DESTINATION deploy)
 install(PROGRAMS security/make-pki.sh DESTINATION deploy/security)
 
 # The unit names its executables and config by absolute path: the install prefix's.

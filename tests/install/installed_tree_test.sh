@@ -29,7 +29,7 @@ dpkg-deb -c "$DEB" | awk '{print $NF}' | sed 's#^\./#/#' >"$WORK/contents"
 for f in bin/etde-camera bin/etde-pose bin/etde-elbow bin/etde-tee bin/etde-tether \
   bin/etde-monitor bin/etde-offline bin/etde-config bin/etde-eval bin/etde-sim bin/etde-deploy \
   bin/etde-inspect config/etde.yaml config/eval/smoke.yaml config/scenarios/prototype.yaml \
-  deploy/hosts.yaml deploy/cyclonedds-loopback.xml deploy/etde-pig.sh deploy/security/make-pki.sh \
+  deploy/hosts.yaml deploy/cyclonedds-loopback.xml deploy/etde-pig.sh deploy/socket-buffers deploy/security/make-pki.sh \
   include/etde/pipeline.h lib/libetde_core.a lib/cmake/etde/etdeConfig.cmake \
   lib/cmake/etde/etdeTargets.cmake; do
   grep -qxF "$PREFIX/$f" "$WORK/contents" || fail "the package has no $PREFIX/$f"
@@ -39,6 +39,8 @@ grep -qxF /lib/systemd/system/etde@.service "$WORK/contents" ||
 dpkg-deb --fsys-tarfile "$DEB" | tar -xO ./lib/systemd/system/etde@.service >"$WORK/unit"
 grep -q "^ExecStart=$PREFIX/bin/etde-%i --config $PREFIX/config/etde.yaml" "$WORK/unit" ||
   fail "the unit's ExecStart does not use the prefix $PREFIX: $(grep ExecStart= "$WORK/unit")"
+grep -q "^ExecStartPre=+$PREFIX/deploy/socket-buffers --send" "$WORK/unit" ||
+  fail "the unit's ExecStartPre does not run $PREFIX/deploy/socket-buffers: $(grep ExecStartPre= "$WORK/unit")"
 
 echo "== declared dependencies"
 DEPENDS="$(dpkg-deb -f "$DEB" Depends)"

@@ -505,6 +505,15 @@ TEST_F(BadCloud, PlyVertexListPropertyIsRefusedNotAnAbort) {
   EXPECT_THAT(ReadError(dir_ / "list.ply"),
               HasSubstr("list.ply: PLY vertex element has a list property"));
 }
+
+TEST_F(BadCloud, PlyWithoutPointsIsRefused) {
+  // An empty cloud read and then refused by PCL's writer (found by tests/fuzz, target ply; the
+  // input is tests/fuzz/regressions/ply/no_vertices).
+  WriteText(dir_ / "empty.ply",
+            "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+            "property float z\nproperty float intensity\nend_header\n");
+  EXPECT_THAT(ReadError(dir_ / "empty.ply"), HasSubstr("empty.ply: PLY file has no points"));
+}
 #endif  // ETDE_IO_HAVE_PLY
 
 #ifdef ETDE_IO_HAVE_PLY

@@ -133,6 +133,8 @@ void ReadPly(const fs::path& file, Frame& out) {
                       f.offset});
   }
   const std::size_t count = static_cast<std::size_t>(cloud.width) * cloud.height;
+  // A frame has points; PCL's writer refuses an empty cloud too, so no PLY of ours is empty.
+  if (count == 0) FailFile(file, "PLY file has no points (width × height is 0): not a frame");
   if (cloud.data.size() != count * cloud.point_step) {
     FailFile(file, "point data is " + std::to_string(cloud.data.size()) + " bytes, expected " +
                        std::to_string(count * cloud.point_step) + " (truncated or corrupt)");

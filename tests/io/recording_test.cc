@@ -514,6 +514,20 @@ TEST_F(BadCloud, PlyWithoutPointsIsRefused) {
             "property float z\nproperty float intensity\nend_header\n");
   EXPECT_THAT(ReadError(dir_ / "empty.ply"), HasSubstr("empty.ply: PLY file has no points"));
 }
+
+TEST_F(BadCloud, PlyNegativeOrOversizedCountIsRefusedBeforePclAllocates) {
+  // PCL 1.13 reads a negative element count as a huge one and allocates for it (found by
+  // tests/fuzz, target ply; the input is tests/fuzz/regressions/ply/negative_vertex_count).
+  const std::string tail =
+      "property float x\nproperty float y\nproperty float z\nproperty float intensity\n"
+      "end_header\n1 2 3 4\n";
+  WriteText(dir_ / "negative.ply", "ply\nformat ascii 1.0\nelement vertex -74\n" + tail);
+  EXPECT_THAT(ReadError(dir_ / "negative.ply"),
+              HasSubstr("negative.ply: PLY element 'vertex' has a count '-74'"));
+  WriteText(dir_ / "huge.ply", "ply\nformat ascii 1.0\nelement vertex 1000000000\n" + tail);
+  EXPECT_THAT(ReadError(dir_ / "huge.ply"),
+              HasSubstr("huge.ply: PLY element 'vertex' has a count '1000000000'"));
+}
 #endif  // ETDE_IO_HAVE_PLY
 
 #ifdef ETDE_IO_HAVE_PLY

@@ -64,7 +64,18 @@ void CheckPlySize(const fs::path& file) {
       words >> kind;
       binary = kind != "ascii";
     } else if (keyword == "element") {
-      words >> element >> count;
+      // Every record takes at least a byte, in ascii or binary: a count beyond the file's size
+      // (or negative: PCL 1.13 reads "-74" as a huge count and allocates for it, found by
+      // tests/fuzz, target ply) is a corrupt header, refused before PCL allocates.
+      std::string digits;
+      words >> element >> digits;
+      const bool number = !digits.empty() && digits.size() <= 19 &&
+                          digits.find_first_not_of("0123456789") == std::string::npos;
+      count = number ? std::stoull(digits) : 0;
+      if (!number || count > FileSizeOf(file))
+        FailFile(file, "PLY element '" + element + "' has a count '" + digits +
+                           "' that is not a whole number of records the file can hold "
+                           "(corrupt header)");
     } else if (keyword == "property") {
       std::string type;
       words >> type;

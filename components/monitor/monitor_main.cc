@@ -365,7 +365,6 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
     mcap.chunk_interval_ns = 1000000000;
     recording.emplace(o.record, mcap);
   }
-  auto record_ns = [] { return static_cast<std::uint64_t>(RealtimeNs()); };
 
   RetainFreedMemory();  // reports, tracks and previews from a heap touched once (scheduling.h)
   PrefaultHeap(16u * 1024 * 1024);
@@ -398,11 +397,21 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
         foxglove->port(), foxglove->port(), foxglove->port());
     std::fflush(stdout);
   }
-  // Sends channel `c`'s message, encoded only when a client is subscribed to it.
-  auto live = [&](etde::foxglove::Channel c, const auto& encode) {
-    const auto index = static_cast<std::size_t>(c);
-    if (foxglove && foxglove->HasSubscribers(index))
-      foxglove->Publish(index, RealtimeNs(), encode());
+  // The Foxglove channels' two sinks, the recording (every channel) and the live server (the
+  // channels a client subscribed to): a message is encoded once, and only if one of them takes
+  // it; both get it with the same log time (receipt, CLOCK_REALTIME).
+  using etde::foxglove::Channel;
+  auto live_wants = [&](Channel c) {
+    return foxglove && foxglove->HasSubscribers(static_cast<std::size_t>(c));
+  };
+  auto wants = [&](Channel c) { return recording.has_value() || live_wants(c); };
+  auto put = [&](Channel c, std::string message) {
+    const std::int64_t now_ns = RealtimeNs();
+    if (recording) recording->Write(c, static_cast<std::uint64_t>(now_ns), message);
+    if (live_wants(c)) foxglove->Publish(static_cast<std::size_t>(c), now_ns, std::move(message));
+  };
+  auto send = [&](Channel c, const auto& encode) {
+    if (wants(c)) put(c, encode());
   };
   ReaderWaitSet waitset(participant.handle(),
                         {report_reader, health_reader, feature_reader, preview_reader});
@@ -495,15 +504,7 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
                      plain);
         last_degraded = r.degraded;
       }
-      if (recording) recording->WriteReport(r, tracks.value_or(etde::FeatureTracks{}), record_ns());
-      // The same channels as the recording's WriteReport: report, scene, transform.
-      using etde::foxglove::Channel;
-      live(Channel::kReport, [&] { return etde::foxglove::EncodeReport(r); });
-      live(Channel::kScene,
-           [&] { return etde::foxglove::EncodeScene(r, tracks.value_or(etde::FeatureTracks{})); });
-      if (const auto transform = etde::foxglove::EncodeTransform(r)) {
-        live(Channel::kTransform, [&] { return *transform; });
-      }
+      etde::foxglove::EmitReport(r, tracks.value_or(etde::FeatureTracks{}), wants, put);
       // Kept for --truth's summary only: a monitor on the surface runs for hours.
       if (!o.truth.empty()) reports[r.frame_index] = r;
       last = r;
@@ -512,8 +513,7 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
     while (TakeNext(feature_reader, &feature_msg, info)) {
       if (!info.valid_data) continue;
       tracks = TracksFromWire(feature_msg);
-      if (recording) recording->WriteTracks(*tracks, record_ns());
-      live(etde::foxglove::Channel::kTracks, [&] { return etde::foxglove::EncodeTracks(*tracks); });
+      send(Channel::kTracks, [&] { return etde::foxglove::EncodeTracks(*tracks); });
       // An event when a track opens, is confirmed or closes.
       for (int i = 0; i < tracks->count; ++i) {
         const etde::FeatureTrack& t = tracks->tracks[static_cast<std::size_t>(i)];
@@ -541,11 +541,10 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
       }
       c.health = health_msg;
       c.received_ns = now;
-      if (recording || foxglove) {
+      if (wants(Channel::kHealth)) {
         std::vector<Json> rows;  // the latest of every component, in order of name
         for (const auto& [name, view] : components) rows.push_back(HealthToJson(view.health));
-        if (recording) recording->WriteHealth(rows, record_ns());
-        live(etde::foxglove::Channel::kHealth, [&] { return etde::foxglove::EncodeHealth(rows); });
+        send(Channel::kHealth, [&] { return etde::foxglove::EncodeHealth(rows); });
       }
     }
     while (TakeNext(preview_reader, &preview_msg, info)) {
@@ -566,11 +565,10 @@ int RunMonitor(const CommonOptions& common, const MonitorOptions& o) {
       preview.frame = p.frame_index;
       preview.points = p.points.size();
       preview.band_points = p.band_points;
-      live(etde::foxglove::Channel::kPreview, [&] { return etde::foxglove::EncodePreview(p); });
+      send(Channel::kPreview, [&] { return etde::foxglove::EncodePreview(p); });
       if (preview_file.is_open()) {
         etde::io::WriteLineFlushed(preview_file, etde::offline::PreviewToJson(p).dump());
       }
-      if (recording) recording->WritePreview(p, record_ns());
     }
     if (own_health) own_health->Poll();
     if (!plain && now - last_draw_ns > 250000000) {

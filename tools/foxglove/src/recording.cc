@@ -17,10 +17,9 @@ void Recording::Write(Channel channel, std::uint64_t log_time_ns, const std::str
 
 void Recording::WriteReport(const FrameReport& report, const FeatureTracks& tracks,
                             std::uint64_t log_time_ns) {
-  Write(Channel::kReport, log_time_ns, EncodeReport(report));
-  Write(Channel::kScene, log_time_ns, EncodeScene(report, tracks));
-  if (const auto transform = EncodeTransform(report))
-    Write(Channel::kTransform, log_time_ns, *transform);
+  EmitReport(
+      report, tracks, [](Channel) { return true; },
+      [&](Channel channel, const std::string& data) { Write(channel, log_time_ns, data); });
 }
 
 void Recording::WriteTracks(const FeatureTracks& tracks, std::uint64_t log_time_ns) {

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "etde/estimates.h"
@@ -84,5 +85,20 @@ std::string EncodeScene(const FrameReport& report, const FeatureTracks& tracks,
 // Rz(yaw) Ry(pitch) Rx(roll); docs/conventions.md "Pose") as a foxglove.FrameTransform with
 // parent "pipe" and child "camera"; nullopt when the report's pose is not trusted.
 std::optional<std::string> EncodeTransform(const FrameReport& report);
+
+// The messages of one fused report: /etde/report, /etde/scene (drawn with `tracks`, the latest
+// tracks known) and, when its pose is trusted, /etde/transform — the one mapping from a report
+// to channels, used by the MCAP recordings (Recording::WriteReport) and etde-monitor's live
+// server. Each message is encoded once, and only when wants(channel) is true (a recording takes
+// every channel, the live server only those with a subscriber); put(channel, message) gets it.
+template <typename Wants, typename Put>
+void EmitReport(const FrameReport& report, const FeatureTracks& tracks, Wants&& wants, Put&& put) {
+  if (wants(Channel::kReport)) put(Channel::kReport, EncodeReport(report));
+  if (wants(Channel::kScene)) put(Channel::kScene, EncodeScene(report, tracks));
+  if (wants(Channel::kTransform)) {
+    if (std::optional<std::string> transform = EncodeTransform(report))
+      put(Channel::kTransform, std::move(*transform));
+  }
+}
 
 }  // namespace etde::foxglove

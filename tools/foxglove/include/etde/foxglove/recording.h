@@ -21,8 +21,7 @@ class Recording {
   // Opens path.partial (McapWriter). Throws io::IoError.
   explicit Recording(const std::filesystem::path& path, McapOptions options = {});
 
-  // A fused report: /etde/report, /etde/scene (drawn with `tracks`, the latest tracks known)
-  // and, when its pose is trusted, /etde/transform.
+  // A fused report: the messages EmitReport gives (report, scene, transform when trusted).
   void WriteReport(const FrameReport& report, const FeatureTracks& tracks,
                    std::uint64_t log_time_ns);
   // /etde/tracks.
@@ -32,14 +31,14 @@ class Recording {
   // /etde/health: the latest health of every component (EncodeHealth).
   void WriteHealth(const std::vector<nlohmann::ordered_json>& components,
                    std::uint64_t log_time_ns);
+  // Any channel's message, already encoded (what the Write* calls above do after encoding).
+  void Write(Channel channel, std::uint64_t log_time_ns, const std::string& data);
   // Completes the file and renames it into place (McapWriter::Close).
   void Close() { writer_.Close(); }
 
   const McapWriter& writer() const { return writer_; }
 
  private:
-  void Write(Channel channel, std::uint64_t log_time_ns, const std::string& data);
-
   McapWriter writer_;
   std::array<std::uint16_t, kChannelCount> channel_ids_{};
 };

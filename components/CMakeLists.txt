@@ -13,6 +13,7 @@ add_library(etde_dds
   common/src/convert.cc
   common/src/reader_waitset.cc
   common/src/report_assembler.cc
+  common/src/domain_claim.cc
   common/src/loopback_config.cc
   common/src/writer_stats.cc
   common/src/scheduling.cc

@@ -3,6 +3,7 @@
 etde_add_test(test_dds_convert SOURCES convert_test.cc LIBS etde_dds LABELS dds)
 etde_add_test(test_dds_report_assembler SOURCES report_assembler_test.cc LIBS etde_dds LABELS dds)
 etde_add_test(test_dds_shared_memory SOURCES shared_memory_test.cc LIBS etde_dds LABELS dds)
+etde_add_test(test_dds_domain_claim SOURCES domain_claim_test.cc LIBS etde_dds LABELS dds)
 
 # The on-board build (ETDE_ONBOARD_ONLY) stops here: the multi-process tests start the x86
 # component set; tests/cross runs the target's etde-pose against it instead.

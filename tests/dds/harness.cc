@@ -133,9 +133,11 @@ const char* ToString(Transport t) {
 }
 
 TestDomain::TestDomain(const std::string& test_name) : transport(TestTransport()) {
-  // Distinct per test name and per run: tests never hear each other (or a parallel build's).
+  // Held alone while the test runs: tests never hear each other (or a parallel build's, or a
+  // benchmark's).
   const std::size_t h = std::hash<std::string>{}(test_name + std::to_string(getpid()));
-  domain = 1 + static_cast<int>(h % 230);
+  claim = std::make_unique<DomainClaim>(DomainClaim::kFirst + static_cast<int>(h % 230));
+  domain = claim->id();
   config = ChooseLoopbackConfig(SourceDir() + "/deploy");
   if (!config.warning.empty()) std::fprintf(stderr, "warning: %s\n", config.warning.c_str());
   std::string uri = config.uri;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "etde/dds/domain_claim.h"
 #include "etde/dds/loopback_config.h"
 
 namespace etde::dds::test {
@@ -77,12 +78,14 @@ enum class Transport { kUdp, kShm, kShmNoRoudi };
 Transport TestTransport();
 const char* ToString(Transport t);
 
-// A domain id in 1..230 derived from the test's name (distinct tests, distinct domains), and
+// A domain id this test holds alone on the machine (DomainClaim; tried first: one derived from
+// the test's name and process), and
 // the environment (CYCLONEDDS_URI, ETDE_DOMAIN) set for this process and its children; on a
 // shared-memory transport also the RouDi (before any participant) and a Cyclone trace of the
 // "shm" category per process in `trace_dir` (cyclone-PID.log), which says which readers and
 // writers took the iceoryx path.
 struct TestDomain {
+  std::unique_ptr<DomainClaim> claim;
   int domain = 0;
   LoopbackConfig config;
   Transport transport = Transport::kUdp;

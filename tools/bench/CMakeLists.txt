@@ -46,7 +46,7 @@ endif()
 
 # etde-dds-bench: DDS latency/loss/CPU of the component pipeline and the frame hop vs ddsperf.
 if(NOT ETDE_ONBOARD_ONLY)
-  add_executable(etde-dds-bench dds_bench.cc src/proc_stats.cc src/soak.cc)
+  add_executable(etde-dds-bench dds_bench.cc src/proc_stats.cc src/soak.cc src/wakeup_probe.cc)
   target_include_directories(etde-dds-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(etde-dds-bench PRIVATE etde_dds etde_process CLI11::CLI11 etde_warnings)
   target_compile_definitions(etde-dds-bench PRIVATE

@@ -32,6 +32,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -44,6 +45,7 @@
 #include "etde/bench/soak.h"
 #include "etde/dds/clock.h"
 #include "etde/dds/convert.h"
+#include "etde/dds/domain_claim.h"
 #include "etde/dds/loopback_config.h"
 #include "etde/dds/participant.h"
 #include "etde/dds/qos.h"
@@ -675,7 +677,8 @@ MultihostResult RunMultihost(int domain, double rate, std::uint64_t frames, doub
       return res;
     }
   }
-  const int tether_domain = domain == 230 ? 229 : domain + 1;
+  DomainClaim tether_claim(domain + 1);  // the next free id: the surface's tether domain
+  const int tether_domain = tether_claim.id();
   const std::string rate_set = "camera.rate_hz=" + std::to_string(rate);
   // Logs per path and PKI (logs/pki-MODE): mh-pki-sign-..., lo-...
   const std::string tag = std::string(namespaces ? "mh" : "lo") +
@@ -969,7 +972,9 @@ int main(int argc, char** argv) {
     const LoopbackConfig config = ChooseLoopbackConfig(std::string(ETDE_SOURCE_DIR) + "/deploy");
     if (!config.warning.empty()) std::fprintf(stderr, "warning: %s\n", config.warning.c_str());
     setenv("CYCLONEDDS_URI", config.uri.c_str(), 1);
-    if (domain < 0) domain = 1 + static_cast<int>(getpid() % 230);
+    // Unless given: a domain no other test, benchmark or demo on this machine is using.
+    std::optional<DomainClaim> domain_claim;
+    if (domain < 0) domain = domain_claim.emplace(1 + static_cast<int>(getpid() % 230)).id();
     const std::string logs = std::string(ETDE_BIN_DIR) + "/../dds_bench_logs";
     std::system(("mkdir -p " + logs).c_str());
     std::fprintf(stderr, "etde-dds-bench: domain %d, %s, scheduling %s, logs in %s\n", domain,

@@ -11,6 +11,7 @@
 
 #include "etde/bench/percentiles.h"
 #include "etde/bench/proc_stats.h"
+#include "etde/bench/wakeup_probe.h"
 #include "etde/dds/clock.h"
 #include "etde/dds/participant.h"
 #include "etde/dds/qos.h"
@@ -46,6 +47,7 @@ struct Row {
   Percentiles latency;
   std::uint64_t reports = 0, lost = 0, warmup_lost = 0, degraded = 0, restarts = 0;
   std::vector<ProcessSample> processes;  // in the order the children were started
+  WakeupWindow machine;                  // the wake-up probe over the same interval
 };
 
 double Mb(long kb) {
@@ -93,9 +95,11 @@ int RunSoak(const SoakOptions& o) {
 
   int rc = 0;
   std::vector<Row> rows;
+  bool machine_realtime = false;
   std::string stopped_early;
   {
     Participant participant(o.domain, 1.0 / o.rate_hz);
+    WakeupProbe probe;
     const dds_entity_t reader = participant.CreateReader(Topic::kReport);
     ReaderWaitSet waitset(participant.handle(), {reader});
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
@@ -123,6 +127,7 @@ int RunSoak(const SoakOptions& o) {
           t_first = now;
           next_sample = t_first + interval_ns;
           for (const Component& c : children) cpu_before[c.pid] = ReadProcStat(c.pid);
+          probe.TakeWindow();  // the probe's windows start with the first interval's
         }
         last_report = now;
         window.latency_ms.push_back(static_cast<double>(RealtimeNs() - msg.publish_ns) * 1e-6);
@@ -158,6 +163,7 @@ int RunSoak(const SoakOptions& o) {
       row.warmup_lost = window.warmup_lost;
       row.degraded = window.degraded;
       row.restarts = window.restarts;
+      row.machine = probe.TakeWindow();
       window = {};
       window.latency_ms.reserve(static_cast<std::size_t>(o.interval_s * o.rate_hz * 1.5));
       for (const Component& c : children) {
@@ -172,6 +178,7 @@ int RunSoak(const SoakOptions& o) {
       if (static_cast<int>(rows.size()) >= intervals) break;
     }
     if (StopRequested() && stopped_early.empty()) stopped_early = "interrupted";
+    machine_realtime = probe.realtime();
     dds_sample_free(&msg, &etde_msg_FrameReport_desc, DDS_FREE_CONTENTS);
   }
   std::vector<pid_t> pids;
@@ -181,25 +188,28 @@ int RunSoak(const SoakOptions& o) {
   // Per interval: the pipeline, then each process; soak.csv has the same figures.
   std::ofstream csv(o.logs + "/soak.csv");
   csv << "interval,process,rss_kb,fds,threads,cpu_percent,reports,lost,degraded,p50_ms,p99_ms,"
-         "max_ms\n";
+         "max_ms,probe_max_late_ms,probe_late_10ms\n";
   std::printf(
       "\n## etde-dds-bench --soak %.0f s (%.0f Hz, 640x480 frames, interval %.0f s, scheduling "
       "%s)\n\n",
       o.duration_s, o.rate_hz, o.interval_s, o.sched.c_str());
   std::printf(
-      "| interval | reports | lost | degraded | camera->report p50 / p99 / max ms |\n"
-      "|---|---|---|---|---|\n");
+      "| interval | reports | lost | degraded | camera->report p50 / p99 / max ms | machine: "
+      "wake-up probe max late ms / wake-ups > 10 ms late (%s) |\n"
+      "|---|---|---|---|---|---|\n",
+      machine_realtime ? "SCHED_FIFO 99, 1 ms period" : "not real-time: FIFO refused");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
-    std::printf("| %zu | %llu | %llu | %llu | %.2f / %.2f / %.2f |\n", i + 1,
+    std::printf("| %zu | %llu | %llu | %llu | %.2f / %.2f / %.2f | %.1f / %llu |\n", i + 1,
                 static_cast<unsigned long long>(r.reports), static_cast<unsigned long long>(r.lost),
                 static_cast<unsigned long long>(r.degraded), r.latency.p50, r.latency.p99,
-                r.latency.max);
+                r.latency.max, r.machine.max_late_ms,
+                static_cast<unsigned long long>(r.machine.late_10ms));
     for (const ProcessSample& p : r.processes) {
       csv << i + 1 << ',' << p.name << ',' << p.footprint.rss_kb << ',' << p.footprint.fds << ','
           << p.footprint.threads << ',' << p.cpu_percent << ',' << r.reports << ',' << r.lost << ','
           << r.degraded << ',' << r.latency.p50 << ',' << r.latency.p99 << ',' << r.latency.max
-          << '\n';
+          << ',' << r.machine.max_late_ms << ',' << r.machine.late_10ms << '\n';
     }
   }
   if (!rows.empty()) {
@@ -283,7 +293,21 @@ int RunSoak(const SoakOptions& o) {
         static_cast<unsigned long long>(lost), static_cast<unsigned long long>(warmup_lost),
         o.warmup_s, static_cast<unsigned long long>(degraded),
         static_cast<unsigned long long>(restarts), p99_min, p99_max, p99_max - p99_min);
-    if (lost > 0) failures.push_back(std::to_string(lost) + " frame(s) lost");
+    if (lost > 0) {
+      // Say whether the machine held off even the probe for two frame periods in those
+      // intervals: then the loss is the machine's starvation, not a fault in the pipeline.
+      const double two_periods_ms = 2e3 / o.rate_hz;
+      std::uint64_t lost_in_stalls = 0;
+      for (const Row& r : rows)
+        if (r.machine.max_late_ms >= two_periods_ms) lost_in_stalls += r.lost;
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "%llu frame(s) lost, %llu of them in intervals where the wake-up probe was "
+                    "held off >= %.0f ms (two frame periods)",
+                    static_cast<unsigned long long>(lost),
+                    static_cast<unsigned long long>(lost_in_stalls), two_periods_ms);
+      failures.push_back(line);
+    }
     if (restarts > 0)
       failures.push_back("the frame stream restarted " + std::to_string(restarts) + " time(s)");
   }

@@ -1,7 +1,9 @@
 // The soak: the whole DDS pipeline (etde-camera, etde-pose, etde-elbow, etde-tee, etde-monitor)
 // at a fixed rate for a long time, sampled once per interval (a minute by default): resident
 // memory, open file descriptors, threads and CPU of each process; camera->report latency
-// p50/p99/max, reports lost and degraded in the interval. It fails when a process grows or dies
+// p50/p99/max, reports lost and degraded in the interval, and how late the machine woke a
+// SCHED_FIFO 99 thread (wakeup_probe.h), which tells a starved machine from a slow pipeline. It
+// fails when a process grows or dies
 // (see SoakOptions and RunSoak); latencies are printed, never judged (a shared machine's load
 // decides them).
 #pragma once

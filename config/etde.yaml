@@ -58,6 +58,12 @@ pose:
   weight_by_amplitude: true
   # gravity nearer than this to the pipe axis leaves roll to the previous frame [0.1..89 deg]
   min_gravity_angle_deg: 10
+  # along_ray: Lambertian albedo of the wall at the camera's wavelength, for the one-bounce multipath correction (0: none) [0..1]
+  multipath_albedo: 0
+  # camera's first modulation frequency (multipath correction) [1..1000 MHz]
+  multipath_frequency_1_mhz: 108.3586
+  # camera's second modulation frequency (multipath correction) [1..1000 MHz]
+  multipath_frequency_2_mhz: 90.2989
 
 # Feature-aware pose range before an elbow or tee (PoseRangePolicy, not in the paper)
 pose_range:

@@ -6,6 +6,8 @@ add_library(etde_core
   src/elliptic_cylinder.cc
   src/initial_cylinder.cc
   src/cylinder_fitter.cc
+  src/tof_multipath.cc
+  src/multipath_bias.cc
   src/pose_estimator.cc
   src/pose_range_policy.cc
   src/feature_aware_pose.cc

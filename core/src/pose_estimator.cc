@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "etde/band_sampling.h"
+#include "etde/multipath_bias.h"
 #include "etde/pose_fit.h"
 
 namespace etde {
@@ -27,14 +28,36 @@ constexpr int kSolves = 3;
 // Roll continuity from the previous frame's Z when gravity is unusable: any non-degenerate
 // previous Z will do (it is perpendicular to the previous axis, so never near the new one).
 constexpr double kContinuityMinSin = 0.1;
+// Multipath correction: the bias table follows the fitted radius when it moves by more than
+// this fraction (the bias grows about linearly with R, so 1 % of R is ≤ 0.6 mm of range at
+// 1.2 m), and a fit is redone on the corrected ranges at most this often per frame.
+constexpr double kMultipathRadiusTolerance = 0.01;
+constexpr int kMultipathRefits = 3;
+
+double MeanRadius(const EllipticCylinder& model) {
+  return 1.0 / std::sqrt(0.5 * (model.conic(0, 0) + model.conic(1, 1)));
+}
 
 }  // namespace
 
 struct PipePoseEstimator::Impl {
   explicit Impl(const Params& p)
-      : params(p), fitter(CylinderFitter::Create(std::min(p.pose.num_points, kMaxPosePoints))) {}
+      : params(p), fitter(CylinderFitter::Create(std::min(p.pose.num_points, kMaxPosePoints))) {
+    if (p.pose.residual == PoseResidual::kAlongRay && p.pose.multipath_albedo > 0.0) {
+      multipath = std::make_unique<StraightPipeMultipathBias>(p.camera, p.pose.multipath_albedo,
+                                                              p.pose.multipath_frequency_1_hz,
+                                                              p.pose.multipath_frequency_2_hz);
+    }
+  }
 
   PoseStatus RobustFit(EllipticCylinder& model);
+  // The multipath correction: the samples' measured points shortened along their rays by the
+  // bias predicted for `model` (its radius and its axis); the table is re-made for the model's
+  // radius when that moved by more than kMultipathRadiusTolerance.
+  void CorrectSamples(const EllipticCylinder& model);
+  // Refits on corrected samples until the table's radius is the fit's (first frame, a pipe
+  // of another diameter), at most kMultipathRefits times.
+  PoseStatus RefitCorrected(EllipticCylinder& model);
   bool Plausible(const EllipticCylinder& model) const;
   const PoseResult& Fail(PoseStatus status) {
     hints.Clear();  // an untrusted frame leaves nothing to warm-start the sampling from
@@ -47,6 +70,9 @@ struct PipePoseEstimator::Impl {
   SampleSet samples;
   SamplingHints hints;  // the last trusted frame's sample pixels (warm sampling)
   std::unique_ptr<CylinderFitter> fitter;
+  std::unique_ptr<StraightPipeMultipathBias> multipath;    // null: no correction
+  std::array<Eigen::Vector3f, kMaxPosePoints> measured{};  // the samples before correction
+  bool corrected = false;                                  // the samples hold the corrected points
   std::array<double, kMaxPosePoints> residuals{};
   std::array<double, kMaxPosePoints> scratch{};
   std::array<double, kMaxPosePoints> sigma{};          // relative range noise of each sample
@@ -127,6 +153,31 @@ PoseStatus PipePoseEstimator::Impl::RobustFit(EllipticCylinder& model) {
   return PoseStatus::kOk;
 }
 
+void PipePoseEstimator::Impl::CorrectSamples(const EllipticCylinder& model) {
+  const double radius = MeanRadius(model);
+  if (std::abs(radius - multipath->radius()) > kMultipathRadiusTolerance * radius)
+    multipath->SetRadius(radius);
+  for (int i = 0; i < samples.count; ++i) {
+    const Eigen::Vector3d p = measured[i].cast<double>();
+    const double range = p.norm();
+    const double bias = multipath->Bias(model.rotation * p);
+    samples.samples[i].point = (p * ((range - bias) / range)).cast<float>();
+  }
+  corrected = true;
+}
+
+PoseStatus PipePoseEstimator::Impl::RefitCorrected(EllipticCylinder& model) {
+  for (int k = 0; k < kMultipathRefits; ++k) {
+    const double radius = MeanRadius(model);
+    if (corrected && std::abs(radius - multipath->radius()) <= kMultipathRadiusTolerance * radius)
+      break;
+    CorrectSamples(model);
+    const PoseStatus status = RobustFit(model);
+    if (status != PoseStatus::kOk) return status;
+  }
+  return PoseStatus::kOk;
+}
+
 bool PipePoseEstimator::Impl::Plausible(const EllipticCylinder& model) const {
   const PoseParams& pp = params.pose;
   const PipePose pose = PoseFromCylinder(model);
@@ -170,6 +221,13 @@ const PoseResult& PipePoseEstimator::Estimate(const Frame& frame, const PoseRang
   if (s.samples.count < std::max(pp.min_inliers, 8) ||
       s.samples.band_count[0] < kMinPointsPerBand || s.samples.band_count[1] < kMinPointsPerBand)
     return s.Fail(PoseStatus::kTooFewPoints);
+  if (s.multipath) {
+    for (int i = 0; i < s.samples.count; ++i) s.measured[i] = s.samples.samples[i].point;
+    s.corrected = false;
+    // The previous frame's model predicts this frame's bias (warm start); a cold start fits the
+    // measured ranges first and corrects afterwards (RefitCorrected).
+    if (s.has_previous && s.multipath->radius() > 0.0) s.CorrectSamples(s.previous);
+  }
 
   const Eigen::Vector3d gravity = frame.meta.gravity;
   const bool has_gravity = gravity.allFinite() && gravity.norm() > 1e-6;
@@ -181,6 +239,7 @@ const PoseResult& PipePoseEstimator::Estimate(const Frame& frame, const PoseRang
   if (s.has_previous) {
     model = s.previous;
     status = s.RobustFit(model);
+    if (status == PoseStatus::kOk && s.multipath) status = s.RefitCorrected(model);
     if (status == PoseStatus::kOk && !s.Plausible(model)) status = PoseStatus::kImplausibleDiameter;
   }
   if (status != PoseStatus::kOk) {
@@ -188,6 +247,7 @@ const PoseResult& PipePoseEstimator::Estimate(const Frame& frame, const PoseRang
     if (!InitialCylinder(s.samples, down, pp.outlier_threshold_m, model))
       return s.Fail(PoseStatus::kTooFewPoints);
     status = s.RobustFit(model);
+    if (status == PoseStatus::kOk && s.multipath) status = s.RefitCorrected(model);
     if (status == PoseStatus::kOk && !s.Plausible(model)) status = PoseStatus::kImplausibleDiameter;
   }
   if (status != PoseStatus::kOk) return s.Fail(status);

@@ -24,3 +24,5 @@ etde_add_test(test_core_preview_sampler SOURCES preview_sampler_test.cc
   LIBS etde_core etde_test_pipe_raycast etde_test_alloc_counter LABELS core)
 etde_add_test(test_core_bend_navigator SOURCES bend_navigator_test.cc
   LIBS etde_core etde_test_feature_clouds etde_test_alloc_counter LABELS core)
+etde_add_test(test_core_multipath_bias SOURCES multipath_bias_test.cc
+  LIBS etde_core etde_test_pipe_raycast LABELS core)

@@ -1,4 +1,4 @@
-// One-bounce multipath (tools/sim/include/etde/sim/tof_multipath.h) against closed forms and a
+// One-bounce multipath (core/include/etde/tof_multipath.h) against closed forms and a
 // brute-force integral, its energy and reciprocity properties, and the surface effects
 // (welds, reflectivity patches, saturation) against their closed forms.
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 
 #include "etde/sim/rng.h"
 #include "etde/sim/simulator.h"
-#include "etde/sim/tof_multipath.h"
+#include "etde/tof_multipath.h"
 #include "sim_test_util.h"
 
 namespace etde::sim {

@@ -4,7 +4,6 @@ add_library(etde_sim
   src/pipeline_geometry.cc
   src/simulator.cc
   src/ground_truth_json.cc
-  src/tof_multipath.cc
 )
 target_include_directories(etde_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(etde_sim PUBLIC etde_core etde_io PRIVATE nlohmann_json::nlohmann_json

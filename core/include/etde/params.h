@@ -58,6 +58,13 @@ struct PoseParams {
   bool weight_by_amplitude = true;
   // Gravity closer than this to the pipe axis (vertical pipe): roll is unobservable from it.
   double min_gravity_angle = DegToRad(10.0);
+  // along_ray only: one-bounce multipath correction (etde/multipath_bias.h). The wall's
+  // Lambertian albedo ρ at the camera's wavelength (the fraction of the light a wall patch
+  // re-emits; 0: no correction) and the camera's two modulation frequencies. Each sample's range
+  // is shortened by the bias the indirect light gives a straight pipe of the fitted radius.
+  double multipath_albedo = 0.0;
+  double multipath_frequency_1_hz = 108.3586e6;
+  double multipath_frequency_2_hz = 90.2989e6;
 };
 
 // Feature-aware pose range (PoseRangePolicy, pose_range_policy.h). Once an elbow's start S_E is

@@ -12,7 +12,7 @@
 #include "etde/sim/pipeline_geometry.h"
 #include "etde/sim/rng.h"
 #include "etde/sim/scenario.h"
-#include "etde/sim/tof_multipath.h"
+#include "etde/tof_multipath.h"
 
 namespace etde::sim {
 
@@ -105,7 +105,7 @@ struct Simulator::Impl {
     std::sort(weld_stations.begin(), weld_stations.end());
   }
 
-  // One-bounce multipath (etde/sim/tof_multipath.h) for the frame whose pass 1 filled range,
+  // One-bounce multipath (etde/tof_multipath.h) for the frame whose pass 1 filled range,
   // amplitude and albedo: the lit wall as patches of patch_px² pixels, the indirect sum exact
   // at receiver nodes every receiver_px pixels and interpolated between nodes on the same
   // surface (exact at pixels without such nodes), then every pixel's phasor at both frequencies.

@@ -87,7 +87,7 @@ struct ImuSpec {
 };
 
 // How multipath is simulated: the old range bias ∝ concavity, or the one-bounce indirect light
-// of a two-frequency camera (etde/sim/tof_multipath.h).
+// of a two-frequency camera (etde/tof_multipath.h).
 enum class MultipathModel { kConcavity = 0, kOneBounce = 1 };
 inline constexpr std::string_view kMultipathModelNames[] = {"concavity", "one_bounce"};
 

@@ -3,6 +3,9 @@
 // so a wall point X receives, besides the direct light, light along lens → P → X and the pixel
 // measures the phase of the phasor sum (Fuchs 2010; Jiménez et al. 2014, docs/glossary.md).
 //
+// The one kernel of the simulator (tools/sim) and of the pose fit's multipath correction
+// (etde/multipath_bias.h), so both use the same physics.
+//
 // Units as the simulator's amplitude a = albedo · cos(incidence) / (range / 1 m)²: the direct
 // phasor of a pixel is a_d · e^{iκ·2t}; the one-bounce phasor is
 //   a_i = ρ_X Σ_P ρ_P Ω_P cos θ_P cos θ_X / (π d²) · e^{iκ(t_P + d + t)}
@@ -18,7 +21,7 @@
 #include <span>
 #include <vector>
 
-namespace etde::sim {
+namespace etde {
 
 inline constexpr double kSpeedOfLight = 299792458.0;  // m/s
 
@@ -47,4 +50,4 @@ void IndirectSum(std::span<const WallPatch> patches, const Eigen::Vector3d& x,
 double UnwrapRange(std::span<const double> frequency_hz, std::span<const double> phase,
                    double max_range_m);
 
-}  // namespace etde::sim
+}  // namespace etde

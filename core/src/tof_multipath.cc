@@ -1,10 +1,10 @@
-#include "etde/sim/tof_multipath.h"
+#include "etde/tof_multipath.h"
 
 #include <cmath>
 #include <limits>
 #include <numbers>
 
-namespace etde::sim {
+namespace etde {
 
 double LambertTransfer(const Eigen::Vector3d& p, const Eigen::Vector3d& n_p,
                        const Eigen::Vector3d& x, const Eigen::Vector3d& n_x) {
@@ -64,4 +64,4 @@ double UnwrapRange(std::span<const double> frequency_hz, std::span<const double>
   return best_range;
 }
 
-}  // namespace etde::sim
+}  // namespace etde

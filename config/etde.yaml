@@ -60,10 +60,10 @@ pose:
   min_gravity_angle_deg: 10
   # along_ray: Lambertian albedo of the wall at the camera's wavelength, for the one-bounce multipath correction (0: none) [0..1]
   multipath_albedo: 0
-  # camera's first modulation frequency (multipath correction) [1..1000 MHz]
-  multipath_frequency_1_mhz: 108.3586
-  # camera's second modulation frequency (multipath correction) [1..1000 MHz]
-  multipath_frequency_2_mhz: 90.2989
+  # camera's first modulation frequency (multipath correction) [1e+06..1e+09 Hz]
+  multipath_frequency_1_hz: 108358600
+  # camera's second modulation frequency (multipath correction) [1e+06..1e+09 Hz]
+  multipath_frequency_2_hz: 90298900
 
 # Feature-aware pose range before an elbow or tee (PoseRangePolicy, not in the paper)
 pose_range:

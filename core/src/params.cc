@@ -61,14 +61,10 @@ void Visit(PoseParams& p, ParamVisitor& v) {
   v.Real("multipath_albedo", p.multipath_albedo, 0.0, 1.0, "",
          "along_ray: Lambertian albedo of the wall at the camera's wavelength, for the one-bounce "
          "multipath correction (0: none)");
-  double f1_mhz = p.multipath_frequency_1_hz * 1e-6;
-  double f2_mhz = p.multipath_frequency_2_hz * 1e-6;
-  v.Real("multipath_frequency_1_mhz", f1_mhz, 1.0, 1000.0, "MHz",
+  v.Real("multipath_frequency_1_hz", p.multipath_frequency_1_hz, 1e6, 1e9, "Hz",
          "camera's first modulation frequency (multipath correction)");
-  v.Real("multipath_frequency_2_mhz", f2_mhz, 1.0, 1000.0, "MHz",
+  v.Real("multipath_frequency_2_hz", p.multipath_frequency_2_hz, 1e6, 1e9, "Hz",
          "camera's second modulation frequency (multipath correction)");
-  p.multipath_frequency_1_hz = f1_mhz * 1e6;
-  p.multipath_frequency_2_hz = f2_mhz * 1e6;
 }
 
 void Visit(BendParams& p, ParamVisitor& v) {

@@ -184,6 +184,27 @@ BENCHMARK(BM_Pipeline)
     ->Repetitions(7)
     ->ReportAggregatesOnly(true);
 
+// The same frames with the pose fit's one-bounce multipath correction on (pose.multipath_albedo
+// 0.5, etde/multipath_bias.h): its per-frame cost against BM_Pipeline in the same run.
+void BM_PipelineMultipathCorrection(benchmark::State& state) {
+  const std::vector<Frame>& frames = Frames();
+  Params params = WithSkip(static_cast<int>(state.range(0)));
+  params.pose.multipath_albedo = 0.5;
+  EtdePipeline pipeline(params);
+  for (const Frame& f : frames) pipeline.Process(f);  // warm start, steady state
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const FrameReport& r = pipeline.Process(frames[k++ % frames.size()]);
+    benchmark::DoNotOptimize(&r);
+  }
+}
+BENCHMARK(BM_PipelineMultipathCorrection)
+    ->ArgName("Np")
+    ->Arg(8)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(7)
+    ->ReportAggregatesOnly(true);
+
 // The whole per-frame pipeline on frames inside a bend (BendFrames): the pose carried along the
 // torus instead of a fit, the navigator's §4.3.4 test from inside, partition, EDE, TDE, the
 // tracker. The four inside frames are processed in turn (frame indices keep increasing); the

@@ -90,6 +90,20 @@ void StraightPipeMultipathBias::SetRadius(double radius_m) {
     }
     bias_[node] = bias;
   }
+  for (int j = 0; j < kAxialNodes; ++j) {
+    const double x = std::max(j, 1) * kAxialStep;
+    axial_[j] =
+        (Bias({x, 1.0, 0.0}) + Bias({x, std::sqrt(0.5), std::sqrt(0.5)}) + Bias({x, 0.0, 1.0})) /
+        3.0;
+  }
+}
+
+double StraightPipeMultipathBias::AxialBias(double x_m) const {
+  if (!(radius_ > 0.0) || !(x_m > 0.0)) return 0.0;
+  const double u = std::min(x_m / (radius_ * kAxialStep), kAxialNodes - 1.0);
+  const int j = std::min(static_cast<int>(u), kAxialNodes - 2);
+  const double f = u - j;
+  return (1.0 - f) * axial_[j] + f * axial_[j + 1];
 }
 
 double StraightPipeMultipathBias::Bias(const Eigen::Vector3d& ray) const {

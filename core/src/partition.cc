@@ -8,7 +8,13 @@
 
 namespace etde {
 
-EtdePartitioner::EtdePartitioner(const Params& params) : params_(params) {}
+EtdePartitioner::EtdePartitioner(const Params& params) : params_(params) {
+  if (params.pose.residual == PoseResidual::kAlongRay && params.pose.multipath_albedo > 0.0) {
+    multipath_ = std::make_unique<StraightPipeMultipathBias>(
+        params.camera, params.pose.multipath_albedo, params.pose.multipath_frequency_1_hz,
+        params.pose.multipath_frequency_2_hz);
+  }
+}
 
 void EtdePartitioner::ReserveWorkItems(ElbowWorkItem& elbow, TeeWorkItem& tee) const {
   // At most the points the skipping selects from a full frame survive it (§5, point_skip.h).
@@ -39,8 +45,9 @@ void EtdePartitioner::Partition(const Frame& frame, const PoseResult& pose, doub
 
   // The elbow path gets every skipped point of the ETDE band (its direction needs whole rings);
   // the tee path only the outer outliers (§4.2: a tee makes no inner outliers).
+  if (multipath_) multipath_->FollowRadius(0.25 * (pose.pose.d_max + pose.pose.d_min));
   TransformToScs(frame, pose.pose, params_.point_skip, etde_near_m, params_.bands.etde_far_m,
-                 elbow.points);
+                 elbow.points, multipath_.get());
   const EllipticWall wall(header.pipe);
   const double margin = params_.detection.wall_margin_m;
   for (const ScsPoint& p : elbow.points)

@@ -28,10 +28,7 @@ constexpr int kSolves = 3;
 // Roll continuity from the previous frame's Z when gravity is unusable: any non-degenerate
 // previous Z will do (it is perpendicular to the previous axis, so never near the new one).
 constexpr double kContinuityMinSin = 0.1;
-// Multipath correction: the bias table follows the fitted radius when it moves by more than
-// this fraction (the bias grows about linearly with R, so 1 % of R is ≤ 0.6 mm of range at
-// 1.2 m), and a fit is redone on the corrected ranges at most this often per frame.
-constexpr double kMultipathRadiusTolerance = 0.01;
+// Multipath correction: a fit is redone on the corrected ranges at most this often per frame.
 constexpr int kMultipathRefits = 3;
 
 double MeanRadius(const EllipticCylinder& model) {
@@ -53,7 +50,7 @@ struct PipePoseEstimator::Impl {
   PoseStatus RobustFit(EllipticCylinder& model);
   // The multipath correction: the samples' measured points shortened along their rays by the
   // bias predicted for `model` (its radius and its axis); the table is re-made for the model's
-  // radius when that moved by more than kMultipathRadiusTolerance.
+  // radius when that moved (FollowRadius).
   void CorrectSamples(const EllipticCylinder& model);
   // Refits on corrected samples until the table's radius is the fit's (first frame, a pipe
   // of another diameter), at most kMultipathRefits times.
@@ -154,9 +151,7 @@ PoseStatus PipePoseEstimator::Impl::RobustFit(EllipticCylinder& model) {
 }
 
 void PipePoseEstimator::Impl::CorrectSamples(const EllipticCylinder& model) {
-  const double radius = MeanRadius(model);
-  if (std::abs(radius - multipath->radius()) > kMultipathRadiusTolerance * radius)
-    multipath->SetRadius(radius);
+  multipath->FollowRadius(MeanRadius(model));
   for (int i = 0; i < samples.count; ++i) {
     const Eigen::Vector3d p = measured[i].cast<double>();
     const double range = p.norm();
@@ -168,9 +163,7 @@ void PipePoseEstimator::Impl::CorrectSamples(const EllipticCylinder& model) {
 
 PoseStatus PipePoseEstimator::Impl::RefitCorrected(EllipticCylinder& model) {
   for (int k = 0; k < kMultipathRefits; ++k) {
-    const double radius = MeanRadius(model);
-    if (corrected && std::abs(radius - multipath->radius()) <= kMultipathRadiusTolerance * radius)
-      break;
+    if (corrected && multipath->Follows(MeanRadius(model))) break;
     CorrectSamples(model);
     const PoseStatus status = RobustFit(model);
     if (status != PoseStatus::kOk) return status;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "etde/pose_estimator.h"
+#include "etde/scs_transform.h"
 #include "etde/tof_multipath.h"
 #include "support/pipe_raycast.h"
 
@@ -95,9 +97,9 @@ TEST(MultipathBias, TableAgreesWithBruteForceIntegral) {
 }
 
 // A straight circular pipe, camera on its axis: every pixel at its exact range, those near
-// the pose bands (X_C 0.45–0.6 and 1.1–1.3 m) lengthened by the brute-force bias. 160 × 120
-// pixels with the default fields of view keep the integral short.
-Frame BiasedFrame(const CameraParams& camera) {
+// the pose bands (X_C 0.45–0.6 m) and from 1.1 m to the ETDE band's end (2.0 m) lengthened by
+// the brute-force bias. 160 × 120 pixels with the default fields of view keep the integral short.
+Frame RenderBiasedFrame(const CameraParams& camera) {
   PipePose truth;
   truth.d_max = truth.d_min = 2.0 * kRadius;
   Frame frame;
@@ -105,7 +107,7 @@ Frame BiasedFrame(const CameraParams& camera) {
   const std::vector<WallPatch> patches = PixelPatches(camera, 40.0 * kRadius);
   for (PointXYZI& p : frame.points) {
     if (!p.valid()) continue;
-    const bool in_band = (p.x > 0.45f && p.x < 0.6f) || (p.x > 1.1f && p.x < 1.3f);
+    const bool in_band = (p.x > 0.45f && p.x < 0.6f) || (p.x > 1.1f && p.x < 2.05f);
     if (!in_band) continue;
     const Eigen::Vector3d v(p.x, p.y, p.z);
     const double t = v.norm();
@@ -116,12 +118,24 @@ Frame BiasedFrame(const CameraParams& camera) {
   return frame;
 }
 
+CameraParams SmallCamera() {
+  CameraParams camera;
+  camera.width = 160;
+  camera.height = 120;
+  return camera;
+}
+
+// Rendered once for the tests below (the integral is most of their time).
+const Frame& BiasedFrame() {
+  static const Frame frame = RenderBiasedFrame(SmallCamera());
+  return frame;
+}
+
 TEST(MultipathBias, CorrectedFitRecoversTheRadius) {
   Params params;
-  params.camera.width = 160;
-  params.camera.height = 120;
+  params.camera = SmallCamera();
   params.point_skip = 1;
-  const Frame frame = BiasedFrame(params.camera);
+  const Frame& frame = BiasedFrame();
 
   PipePoseEstimator plain(params);
   const PoseResult& biased = plain.Estimate(frame);
@@ -141,6 +155,31 @@ TEST(MultipathBias, CorrectedFitRecoversTheRadius) {
     EXPECT_NEAR(r.pose.dy, 0.0, 1e-3);
     EXPECT_NEAR(r.pose.dz, 0.0, 1e-3);
   }
+}
+
+// The ETDE band's points (TransformToScs) with the same correction lie on the true wall.
+TEST(MultipathBias, CorrectedScsPointsLieOnTheWall) {
+  Params params;
+  params.camera = SmallCamera();
+  const Frame& frame = BiasedFrame();
+  PipePose pose;
+  pose.d_max = pose.d_min = 2.0 * kRadius;
+  StraightPipeMultipathBias table(params.camera, kAlbedo, kFrequency[0], kFrequency[1]);
+  table.FollowRadius(kRadius);
+  ScsCloud cloud(frame.size());
+  const auto median_offset = [&](const StraightPipeMultipathBias* multipath) {
+    TransformToScs(frame, pose, 1, 1.2, 2.0, cloud, multipath);
+    std::vector<double> offset;
+    for (const ScsPoint& p : cloud) offset.push_back(std::hypot(p.y, p.z) - kRadius);
+    std::nth_element(offset.begin(), offset.begin() + offset.size() / 2, offset.end());
+    return offset[offset.size() / 2];
+  };
+  const double plain = median_offset(nullptr);
+  const double corrected = median_offset(&table);
+  std::printf("ETDE band radial offset: uncorrected %+.2f mm, corrected %+.3f mm\n", 1e3 * plain,
+              1e3 * corrected);
+  EXPECT_GT(plain, 0.005);
+  EXPECT_NEAR(corrected, 0.0, 0.5e-3);
 }
 
 }  // namespace

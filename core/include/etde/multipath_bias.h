@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "etde/params.h"
@@ -36,10 +37,24 @@ class StraightPipeMultipathBias {
   // The per-direction range bias for pipe radius `radius_m`. Never allocates.
   void SetRadius(double radius_m);
   double radius() const { return radius_; }  // 0 until SetRadius
+  // SetRadius when `radius_m` differs from radius() by more than kRadiusTolerance of it (the
+  // bias grows about linearly with R: 1 % of R is ≤ 0.6 mm of range at 1.2 m).
+  void FollowRadius(double radius_m) {
+    if (!(std::abs(radius_m - radius_) <= kRadiusTolerance * radius_m)) SetRadius(radius_m);
+  }
+  // The table's radius is `radius_m`'s within kRadiusTolerance.
+  bool Follows(double radius_m) const {
+    return std::abs(radius_m - radius_) <= kRadiusTolerance * radius_m;
+  }
+  static constexpr double kRadiusTolerance = 0.01;
 
   // The predicted range bias (m, > 0: measured too long) of the wall point along `ray` (any
   // length; pipe frame, X along the axis). 0 before SetRadius.
   double Bias(const Eigen::Vector3d& ray) const;
+  // The bias of the wall point `x_m` ahead of the lens along the axis, the mean over azimuths
+  // 0, 45° and 90° (they differ by < 1 mm beyond X = 0.75 m): the cheap per-point form for the
+  // ETDE band's points (TransformToScs). 0 before SetRadius.
+  double AxialBias(double x_m) const;
 
  private:
   static constexpr int kRhoNodes = 64;  // tan α from kRhoMin to the frustum's corner
@@ -47,16 +62,19 @@ class StraightPipeMultipathBias {
   static constexpr int kBins = 128;     // Δ / R in bins of kBinWidth, the last one open
   static constexpr double kBinWidth = 0.25;
   static constexpr int kNodes = kRhoNodes * kPhiNodes;
+  static constexpr int kAxialNodes = 801;  // X / R = 0, 0.05, …, 40
+  static constexpr double kAxialStep = 0.05;
 
   std::array<double, 2> kappa_{};   // 2π f_k / c
   std::array<double, 2> weight_{};  // f_k² / Σ f²
   double log_rho_min_ = 0.0;
   double log_rho_step_ = 1.0;
   double radius_ = 0.0;
-  std::vector<double> direct_;         // D at each node, unit radius
-  std::vector<double> bin_w_;          // kNodes × kBins: Σ ρ Ω T per bin, unit radius
-  std::vector<double> bin_mean_;       // kNodes × kBins: the bin's weighted mean Δ / R
-  std::array<double, kNodes> bias_{};  // at radius_
+  std::vector<double> direct_;               // D at each node, unit radius
+  std::vector<double> bin_w_;                // kNodes × kBins: Σ ρ Ω T per bin, unit radius
+  std::vector<double> bin_mean_;             // kNodes × kBins: the bin's weighted mean Δ / R
+  std::array<double, kNodes> bias_{};        // at radius_
+  std::array<double, kAxialNodes> axial_{};  // AxialBias at radius_
 };
 
 }  // namespace etde

@@ -2,7 +2,10 @@
 // the points to EDE and TDE").
 #pragma once
 
+#include <memory>
+
 #include "etde/frame.h"
+#include "etde/multipath_bias.h"
 #include "etde/params.h"
 #include "etde/pipe_pose.h"
 #include "etde/work_items.h"
@@ -26,6 +29,9 @@ class EtdePartitioner {
 
  private:
   Params params_;
+  // pose.multipath_albedo > 0: the ETDE band's points get the pose fit's multipath correction;
+  // the table follows the work item's pipe radius (mutable: a cache of the radius).
+  mutable std::unique_ptr<StraightPipeMultipathBias> multipath_;
 };
 
 }  // namespace etde

@@ -7,6 +7,7 @@
 #include <cstddef>
 
 #include "etde/frame.h"
+#include "etde/multipath_bias.h"
 #include "etde/pipe_pose.h"
 #include "etde/point_skip.h"
 #include "etde/scs_cloud.h"
@@ -18,8 +19,12 @@ namespace etde {
 // N_p-th point of an unorganized one), that are valid and whose SCS x lies in [x_min, x_max), to
 // `out` (cleared first), in row-major order. Never allocates: points beyond out.capacity() are
 // counted as dropped; MakePointSkipPattern(point_skip, frame).count() bounds what can pass.
+// With `multipath` (pose.multipath_albedo > 0), each point is first shortened along its ray by
+// the one-bounce multipath bias of its axial distance (etde/multipath_bias.h), as the pose fit's
+// samples are, so the ETDE band's wall lies on the corrected pipe wall.
 void TransformToScs(const Frame& frame, const PipePose& pose, int point_skip, double x_min,
-                    double x_max, ScsCloud& out);
+                    double x_max, ScsCloud& out,
+                    const StraightPipeMultipathBias* multipath = nullptr);
 
 // The skipped points whose linear coordinate v = row · p (float32) lies in [lo, hi): calls
 // f(p, v) for every point p of `frame` (camera frame) that the skipping N_p = `point_skip`

@@ -12,6 +12,7 @@ add_library(etde_dds
   common/src/health_json.cc
   common/src/convert.cc
   common/src/reader_waitset.cc
+  common/src/frame_input.cc
   common/src/report_assembler.cc
   common/src/loopback_config.cc
   common/src/writer_stats.cc

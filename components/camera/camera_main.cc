@@ -1,11 +1,14 @@
 // etde-camera: frame ingest. Publishes ToF frames on etde/frame from the live simulator (a
 // scenario rendered at the camera rate) or from a recording (replayed at its recorded rate or a
 // fixed rate), optionally looping. On the PIG this is where the Helios2 driver plugs in.
+#include <dds/ddsc/dds_loan_api.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -35,6 +38,10 @@ namespace fs = std::filesystem;
 using namespace etde::dds;
 using etde::io::ConfigError;
 
+// How frames go over shared memory (--shm-frames): loaned chunks of etde/frame/shm's fixed-size
+// PointCloudFrameShm, or PointCloudFrame serialised into the chunk by Cyclone (etde/frame).
+enum class ShmFrames { kLoan, kSerialised };
+
 struct CameraOptions {
   fs::path scenario;
   std::vector<std::string> scenario_sets;
@@ -51,6 +58,7 @@ struct CameraOptions {
   int wait_readers = 1;
   double wait_timeout_s = 30.0;
   fs::path stats;  // --stats: the exit statistics as JSON
+  ShmFrames shm_frames = ShmFrames::kLoan;
 };
 
 // Where frames come from: frame i of a finite sequence (a simulated run or a recording).
@@ -220,27 +228,43 @@ class FrameFeed {
 // The frame writer. With shared memory, the frame is first checked against the largest chunk
 // RouDi has (read once, roudi_pools.h): iceoryx aborts a process that asks for a larger one.
 // A frame that fits goes over shared memory, with a network writer beside it for when the pool
-// has run out (Cyclone's dds_write then fails after ~10 ms of retries with OUT_OF_RESOURCES and
-// delivers nothing: that frame and the next 10 s of frames go over the network, with a warning
-// in health, before shared memory is tried again). A frame that never fits makes the network
-// writer the only one, from the start, with a standing warning in health.
+// has run out (Cyclone gives up on a chunk after ~10 ms of retries: dds_loan_sample fails, or
+// dds_write with OUT_OF_RESOURCES, and delivers nothing; that frame and the next 10 s of frames
+// go over the network, with a warning in health, before shared memory is tried again). A frame
+// that never fits makes the network writer the only one, from the start, with a standing
+// warning in health. With loans (the default) the frame goes on etde/frame/shm while a reader
+// of it (a local ETDE) is matched, else on etde/frame over the network (an ETDE on another
+// machine reads only etde/frame).
 class FrameWriter {
  public:
-  // `frame_bytes`: the points of the stream's first frame (every frame has that size).
-  FrameWriter(Participant& participant, HealthReporter& health, std::uint64_t frame_bytes)
+  // `first`: the stream's first frame (every frame has its size).
+  FrameWriter(Participant& participant, HealthReporter& health, const etde::Frame& first,
+              ShmFrames shm_frames)
       : health_(health) {
     if (!participant.transport().shared_memory) {
       primary_ = participant.CreateWriter(Topic::kFrame);
       return;
     }
     const std::uint32_t largest = LargestChunkPayload(ReadRoudiPools(3.0));
-    // The serialised frame: the points plus < 1 kB of header fields and iceoryx's headers.
-    fits_ = frame_bytes + 1024 <= largest;
+    const std::uint64_t frame_bytes = first.points.size() * sizeof(etde::PointXYZI);
+    // A loan is the whole fixed-size sample; a serialised frame the points plus < 1 kB of header
+    // fields and iceoryx's headers.
+    const bool loan = shm_frames == ShmFrames::kLoan && FitsShmFrame(first) &&
+                      sizeof(etde_msg_PointCloudFrameShm) + 1024 <= largest;
+    fits_ = loan || frame_bytes + 1024 <= largest;
     std::fprintf(stderr,
                  "etde-camera: shared memory: RouDi's largest chunk %u B, a frame %llu B%s\n",
                  largest, static_cast<unsigned long long>(frame_bytes),
-                 fits_ ? "" : ": frames over the network");
-    if (fits_) {
+                 loan    ? ": loaned etde/frame/shm samples"
+                 : fits_ ? ": serialised into the chunk"
+                         : ": frames over the network");
+    if (loan) {
+      loan_ = participant.CreateWriter(Topic::kFrameShm);
+      if (!dds_is_loan_available(loan_)) {
+        throw DdsError("etde/frame/shm: Cyclone offers no loan on its writer (not on iceoryx)");
+      }
+      primary_ = network_ = participant.CreateNetworkWriter(Topic::kFrame);
+    } else if (fits_) {
       primary_ = participant.CreateWriter(Topic::kFrame);
       network_ = participant.CreateNetworkWriter(Topic::kFrame);
     } else {
@@ -248,16 +272,25 @@ class FrameWriter {
       health_.SetTransportNote(kNote);
     }
   }
+  // The etde/frame writer (the network one with loans) and etde/frame/shm's (0 without loans).
   dds_entity_t primary() const { return primary_; }
-  // Both writers matched `count` readers (a fallback frame must not be lost to discovery).
+  dds_entity_t loan() const { return loan_; }
+  // Both writers matched `count` readers (a fallback frame must not be lost to discovery). With
+  // loans, a local ETDE's etde/frame/shm reader follows its etde/frame one within moments (one
+  // participant makes both): it gets up to kLoanMatchS more, after which an ETDE on another
+  // machine (which has none) reads etde/frame.
   bool WaitForReaders(int count, double timeout_s) const {
-    return etde::dds::WaitForReaders(primary_, count, timeout_s) &&
-           (network_ == 0 || etde::dds::WaitForReaders(network_, count, timeout_s));
+    const bool matched = etde::dds::WaitForReaders(primary_, count, timeout_s) &&
+                         (network_ == 0 || network_ == primary_ ||
+                          etde::dds::WaitForReaders(network_, count, timeout_s));
+    if (matched && loan_ != 0) etde::dds::WaitForReaders(loan_, count, kLoanMatchS);
+    return matched;
   }
-  void Write(const etde_msg_PointCloudFrame& msg) {
+  void Write(const etde::Frame& frame, const std::string& sensor_id) {
     const std::int64_t now = MonotonicNs();
     if (network_ == 0 || now >= network_until_ns_) {
-      const dds_return_t rc = dds_write(primary_, &msg);
+      const dds_return_t rc =
+          loan_ != 0 ? WriteLoaned(frame, sensor_id) : WriteSerialised(frame, sensor_id, primary_);
       if (rc == DDS_RETCODE_OK) {
         if (network_until_ns_ != 0) health_.SetTransportNote("");
         network_until_ns_ = 0;
@@ -266,20 +299,44 @@ class FrameWriter {
       if (network_ == 0 || rc != DDS_RETCODE_OUT_OF_RESOURCES) Check(rc, "publishing a frame");
       network_until_ns_ = now + kNetworkHoldNs;
       health_.SetTransportNote(kNote);
-      health_.ReportProblem("frame " + std::to_string(msg.frame_index) +
+      health_.ReportProblem("frame " + std::to_string(frame.meta.index) +
                             ": RouDi's frame pool ran out of chunks (deploy/roudi.toml)");
     }
-    Check(dds_write(network_, &msg), "publishing a frame over the network");
+    Check(WriteSerialised(frame, sensor_id, network_), "publishing a frame over the network");
   }
 
  private:
+  // publish_ns is taken right before the frame is copied out: camera->X latencies include the
+  // copy or serialisation, any WHC throttling and the hand-over, not the render before.
+  dds_return_t WriteSerialised(const etde::Frame& frame, const std::string& sensor_id,
+                               dds_entity_t writer) {
+    FrameToWire(frame, sensor_id, RealtimeNs(), msg_);
+    return dds_write(writer, &msg_);
+  }
+  // The frame goes straight into a loaned chunk (its only copy); while no reader of
+  // etde/frame/shm is matched, over etde/frame instead.
+  dds_return_t WriteLoaned(const etde::Frame& frame, const std::string& sensor_id) {
+    dds_publication_matched_status_t st{};
+    Check(dds_get_publication_matched_status(loan_, &st), "reading publication-matched status");
+    if (st.current_count == 0) return WriteSerialised(frame, sensor_id, network_);
+    const std::int64_t publish_ns = RealtimeNs();
+    void* chunk = nullptr;
+    // NULL after ~10 ms when the pool has no chunk left (Cyclone's shm_create_chunk).
+    if (dds_loan_sample(loan_, &chunk) != DDS_RETCODE_OK) return DDS_RETCODE_OUT_OF_RESOURCES;
+    FrameToShmWire(frame, sensor_id, publish_ns, *static_cast<etde_msg_PointCloudFrameShm*>(chunk));
+    return dds_write(loan_, chunk);  // hands the chunk over, also on failure
+  }
+
   static constexpr const char* kNote = "shared memory pool cannot hold a frame: network path";
   static constexpr std::int64_t kNetworkHoldNs = 10'000'000'000;
+  static constexpr double kLoanMatchS = 2.0;
   HealthReporter& health_;
   dds_entity_t primary_ = 0;
   dds_entity_t network_ = 0;
+  dds_entity_t loan_ = 0;
   bool fits_ = false;
   std::int64_t network_until_ns_ = 0;
+  etde_msg_PointCloudFrame msg_{};  // borrows the frame's points (convert.h)
 };
 
 // What the publish loop did: the frames published, and how long each dds_write took.
@@ -299,7 +356,6 @@ PublishStats PublishLoop(FrameFeed& feed, FrameWriter& writer, HealthReporter& h
   stats.writes.resize(static_cast<std::size_t>(
       std::max<std::uint64_t>(1, std::min<std::uint64_t>(feed.total(), kWriteProbes))));
   std::string truth_line;
-  etde_msg_PointCloudFrame msg{};
   const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
   const std::int64_t start_ns = MonotonicNs();
   for (std::uint64_t n = 0; n < feed.total() && !StopRequested(); ++n) {
@@ -311,12 +367,9 @@ PublishStats PublishLoop(FrameFeed& feed, FrameWriter& writer, HealthReporter& h
     if (t1 - due > period_ns)
       health.ReportProblem("source slower than " + std::to_string(rate) + " Hz");
     const etde::Frame& frame = feed.At(n, truth_line);
-    // publish_ns is taken right before dds_write: camera->X latencies include serialisation,
-    // any WHC throttling and the hand-over to the network, but not the render/copy above.
     const ThreadTimes before = ReadThreadTimes();
-    FrameToWire(frame, sensor_id, RealtimeNs(), msg);
     const std::int64_t w0 = MonotonicNs();
-    writer.Write(msg);
+    writer.Write(frame, sensor_id);
     const std::int64_t w1 = MonotonicNs();
     stats.writes[n % stats.writes.size()] =
         WriteProbe::Between(n, w0, w1, before, ReadThreadTimes());
@@ -443,10 +496,11 @@ int RunCamera(const CommonOptions& common, const CameraOptions& o) {
   Participant participant(common.Domain(), FramePeriod(params));
   HealthReporter health(participant, "camera");
   std::string first_truth;
-  const std::uint64_t frame_bytes =
-      feed.total() > 0 ? feed.At(0, first_truth).points.size() * sizeof(etde::PointXYZI) : 0;
-  FrameWriter writer(participant, health, frame_bytes);
+  const etde::Frame no_frame;
+  FrameWriter writer(participant, health, feed.total() > 0 ? feed.At(0, first_truth) : no_frame,
+                     o.shm_frames);
   health.Watch(writer.primary(), false, "frames");
+  if (writer.loan() != 0) health.Watch(writer.loan(), false, "shared-memory frames");
   if (o.wait_readers > 0 && !writer.WaitForReaders(o.wait_readers, o.wait_timeout_s)) {
     if (StopRequested()) return 0;
     std::fprintf(stderr,
@@ -461,7 +515,8 @@ int RunCamera(const CommonOptions& common, const CameraOptions& o) {
   // Let reliable readers take the last frames before the writer goes away.
   dds_sleepfor(DDS_MSECS(200));
   health.PublishStopping();
-  ReportStats(stats, ReadWriterStats(writer.primary()), o.stats);
+  ReportStats(stats, ReadWriterStats(writer.loan() != 0 ? writer.loan() : writer.primary()),
+              o.stats);
   return 0;
 }
 
@@ -500,6 +555,12 @@ int main(int argc, char** argv) {
   app.add_option("--stats", o.stats,
                  "at exit, write the frame writer's statistics and the dds_write times as one "
                  "JSON object to FILE (etde-dds-bench reads it)");
+  const std::map<std::string, ShmFrames> shm_frames = {{"loan", ShmFrames::kLoan},
+                                                       {"serialised", ShmFrames::kSerialised}};
+  app.add_option("--shm-frames", o.shm_frames,
+                 "with shared memory: loan (frames written into loaned chunks of etde/frame/shm, "
+                 "the default) | serialised (etde/frame, Cyclone serialises into the chunk)")
+      ->transform(CLI::CheckedTransformer(shm_frames, CLI::ignore_case));
   if (const auto rc = etde::io::ParseCommandLine(app, argc, argv)) return *rc;
   if (o.scenario.empty() && o.recording.empty() && !common.print_qos) {
     std::fprintf(stderr, "etde-camera: error: give --scenario FILE or --recording DIR (--help)\n");

@@ -13,6 +13,7 @@
 #include "etde/dds/arrival_deadline.h"
 #include "etde/dds/clock.h"
 #include "etde/dds/convert.h"
+#include "etde/dds/frame_input.h"
 #include "etde/dds/health.h"
 #include "etde/dds/options.h"
 #include "etde/dds/participant.h"
@@ -144,11 +145,11 @@ int RunPose(const CommonOptions& options, const std::string& stage_log) {
   const double period_s = FramePeriod(params);
 
   // Frames arrive as Cyclone's reassembled samples, our wire copy and the Frame: ~6 frame-sized
-  // buffers, touched before the first (scheduling.h).
+  // buffers, touched before the first (scheduling.h). Over etde/frame/shm only the Frame.
   RetainFreedMemory();
   PrefaultHeap(64u * 1024 * 1024);
   Participant participant(options.Domain(), period_s);
-  const dds_entity_t frame_reader = participant.CreateReader(Topic::kFrame);
+  FrameInput frames(participant);
   const dds_entity_t elbow_reader = participant.CreateReader(Topic::kElbowEstimate);
   const dds_entity_t tee_reader = participant.CreateReader(Topic::kTeeEstimate);
   const Writers writers{
@@ -156,12 +157,14 @@ int RunPose(const CommonOptions& options, const std::string& stage_log) {
       participant.CreateWriter(Topic::kTeeWork), participant.CreateWriter(Topic::kReport),
       participant.CreateWriter(Topic::kFeature), participant.CreateWriter(Topic::kPreview)};
   HealthReporter health(participant, "pose");
-  health.Watch(frame_reader, true, "frames");
+  health.Watch(frames.frame_reader(), true, "frames");
+  if (frames.shm_reader() != 0) health.Watch(frames.shm_reader(), true, "shared-memory frames");
   health.Watch(elbow_reader, true, "EDE estimates");
   health.Watch(tee_reader, true, "TDE estimates");
   health.Watch(writers.report, false, "reports");
   health.Watch(writers.feature, false, "feature tracks");
-  ReaderWaitSet waitset(participant.handle(), {frame_reader, elbow_reader, tee_reader});
+  ReaderWaitSet waitset(participant.handle(),
+                        {frames.frame_reader(), frames.shm_reader(), elbow_reader, tee_reader});
   // Above Cyclone's threads: a frame is taken as soon as it is delivered (scheduling.h).
   if (const std::string err = PrioritiseConsumerThread(); !err.empty())
     std::fprintf(stderr, "etde-pose: warning: consumer thread priority: %s\n", err.c_str());
@@ -176,7 +179,7 @@ int RunPose(const CommonOptions& options, const std::string& stage_log) {
   etde::Frame frame;
   ReportAssembler assembler;
   StageLog stages(stage_log);
-  etde_msg_PointCloudFrame frame_msg{};
+  FrameInput::Sample frame_sample{};
   etde_msg_ElbowEstimate elbow_msg{};
   etde_msg_TeeEstimate tee_msg{};
   etde_msg_PoseEstimate pose_msg{};
@@ -188,9 +191,12 @@ int RunPose(const CommonOptions& options, const std::string& stage_log) {
   etde::PreviewSampler preview_sampler(params);
   etde::PreviewCloud preview;
   etde_msg_PreviewCloud preview_msg{};
-  dds_sample_info_t info;
   bool have_last = false;
+  bool last_shared_memory = false;
   std::uint64_t last_index = 0;
+  // How far a frame of the other transport may lag and still be one the camera sent before it
+  // switched (at most the frame topic's history, 2, plus one in flight).
+  constexpr std::uint64_t kOvertakenFrames = 3;
   const auto give_up_ns = static_cast<std::int64_t>(2.0 * period_s * 1e9);
   // The frame topic has no DDS deadline (Cyclone's shared memory needs none): its 2.5 T is
   // checked here, on every frame that arrives, valid or not (qos.h).
@@ -203,8 +209,9 @@ int RunPose(const CommonOptions& options, const std::string& stage_log) {
     CollectResults(elbow_reader, tee_reader, assembler, health, elbow_msg, tee_msg, stages);
     PublishReady(assembler, writers, health, pose_estimator, tracking, report_msg, stages);
 
-    while (TakeNext(frame_reader, &frame_msg, info)) {
-      if (!info.valid_data) continue;
+    while (frames.Take(frame_sample)) {
+      if (!frame_sample.info.valid_data) continue;
+      const FrameSampleView& frame_msg = frame_sample.view;
       frame_deadline.Arrived(MonotonicNs());
       if (stages.on()) stages.At(frame_msg.frame_index).taken_ns = RealtimeNs();
       const SampleCheck check = CheckFrame(frame_msg);
@@ -217,6 +224,15 @@ int RunPose(const CommonOptions& options, const std::string& stage_log) {
       if (have_last && frame_msg.frame_index > last_index + 1) {
         health.CountDropped(frame_msg.frame_index - last_index - 1);  // keep-last overwrote them
       }
+      // The camera moved between etde/frame/shm and etde/frame (its shared-memory pool ran out,
+      // or came back): a frame of the slower path overtaken by the next one is counted above as
+      // dropped, and left out here, not taken for a restarted stream.
+      const bool switched = have_last && frame_sample.shared_memory != last_shared_memory;
+      if (switched && frame_msg.frame_index <= last_index &&
+          last_index - frame_msg.frame_index < kOvertakenFrames) {
+        continue;
+      }
+      last_shared_memory = frame_sample.shared_memory;
       if (have_last && frame_msg.frame_index <= last_index) {
         pose_estimator.Reset();  // the stream restarted (camera looped or was restarted)
         tracking.tracker.Reset();
@@ -227,6 +243,7 @@ int RunPose(const CommonOptions& options, const std::string& stage_log) {
 
       const std::int64_t t0 = MonotonicNs();
       WireToFrame(frame_msg, frame);
+      frames.Release();  // the shared-memory chunk goes back to RouDi's pool
       // Fig. 14: frame k-1's results are due now; whatever has not arrived is missing. They are
       // fused and published before frame k's pose, whose range depends on the reports so far.
       CollectResults(elbow_reader, tee_reader, assembler, health, elbow_msg, tee_msg, stages);
@@ -265,8 +282,12 @@ int RunPose(const CommonOptions& options, const std::string& stage_log) {
     assembler.ExpireOpenedBefore(MonotonicNs() - give_up_ns);
     PublishReady(assembler, writers, health, pose_estimator, tracking, report_msg, stages);
     dds_subscription_matched_status_t cameras;
-    if (dds_get_subscription_matched_status(frame_reader, &cameras) == 0 &&
-        cameras.current_count == 0) {
+    dds_subscription_matched_status_t shm_cameras{};
+    if (dds_get_subscription_matched_status(frames.frame_reader(), &cameras) == 0 &&
+        cameras.current_count == 0 &&
+        (frames.shm_reader() == 0 ||
+         (dds_get_subscription_matched_status(frames.shm_reader(), &shm_cameras) == 0 &&
+          shm_cameras.current_count == 0))) {
       frame_deadline.Stop();
     }
     health.CountDeadlineMissed(frame_deadline.Missed(MonotonicNs()), "frames");
@@ -274,7 +295,6 @@ int RunPose(const CommonOptions& options, const std::string& stage_log) {
   }
 
   health.PublishStopping();
-  dds_sample_free(&frame_msg, &etde_msg_PointCloudFrame_desc, DDS_FREE_CONTENTS);
   // Whether a reader (the tether relay, a monitor) ever throttled the report path.
   std::fprintf(stderr, "etde-pose: stopped; report writer: %s; feature writer: %s\n",
                FormatWriterStats(ReadWriterStats(writers.report)).c_str(),

@@ -153,7 +153,7 @@ XML
       <topic_access_rules>
 XML
   for t in etde/report etde/feature etde/health etde/preview; do topic_rule "$t" "$tether_kind"; done
-  for t in etde/frame etde/pose 'etde/work/*' 'etde/estimate/*'; do topic_rule "$t" "$onboard_kind"; done
+  for t in etde/frame etde/frame/shm etde/pose 'etde/work/*' 'etde/estimate/*'; do topic_rule "$t" "$onboard_kind"; done
   # Anything else (e.g. a benchmark's own topics) as the on-board traffic.
   topic_rule '*' "$onboard_kind"
   cat <<XML
@@ -209,9 +209,9 @@ XML
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>
 XML
-  grant camera "etde/frame etde/health" ""
+  grant camera "etde/frame etde/frame/shm etde/health" ""
   grant pose "etde/pose etde/work/elbow etde/work/tee etde/report etde/feature etde/preview etde/health" \
-    "etde/frame etde/estimate/elbow etde/estimate/tee"
+    "etde/frame etde/frame/shm etde/estimate/elbow etde/estimate/tee"
   grant elbow "etde/estimate/elbow etde/health" "etde/work/elbow"
   grant tee "etde/estimate/tee etde/health" "etde/work/tee"
   grant monitor "" "etde/report etde/feature etde/health etde/preview"

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <memory>
 
 namespace etde::dds {
 namespace {
@@ -45,6 +47,39 @@ TEST(Convert, FrameRoundTripIsBitExact) {
   EXPECT_TRUE(out.meta.has_stamp);
   EXPECT_EQ(out.meta.odometer_m, 4.25);
   EXPECT_EQ(out.meta.gravity, in.meta.gravity);
+}
+
+// The fixed-size shared-memory frame (etde/frame/shm) gives core the same frame, and a header
+// claiming more points than its array holds is refused.
+TEST(Convert, ShmFrameRoundTripIsBitExactAndBounded) {
+  const Frame in = MakeFrame(8, 6);
+  ASSERT_TRUE(FitsShmFrame(in));
+  auto msg = std::make_unique<etde_msg_PointCloudFrameShm>();
+  FrameToShmWire(in, "sim", 42, *msg);
+  EXPECT_STREQ(msg->sensor_id, "sim");
+  const FrameSampleView view = ViewOf(*msg);
+  EXPECT_EQ(view.xyzi_length, 4u * 48u);
+  EXPECT_EQ(view.publish_ns, 42);
+  EXPECT_EQ(CheckFrame(view), SampleCheck::kOk);
+  Frame out;
+  WireToFrame(view, out);
+  ASSERT_EQ(out.points.size(), in.points.size());
+  EXPECT_EQ(std::memcmp(out.points.data(), in.points.data(), in.points.size() * 16), 0);
+  EXPECT_EQ(out.width, 8u);
+  EXPECT_EQ(out.height, 6u);
+  EXPECT_EQ(out.meta.index, 17u);
+  EXPECT_EQ(out.meta.stamp_ns, 123456789);
+  EXPECT_EQ(out.meta.odometer_m, 4.25);
+  EXPECT_EQ(out.meta.gravity, in.meta.gravity);
+
+  EXPECT_TRUE(FitsShmFrame(MakeFrame(640, 480)));
+  EXPECT_FALSE(FitsShmFrame(MakeFrame(641, 480)));
+  msg->width = 641;  // 641 x 480 points: beyond the array
+  msg->height = 480;
+  EXPECT_EQ(CheckFrame(ViewOf(*msg)), SampleCheck::kCountMismatch);
+  msg->width = 0xffffffffu;  // w x h overflowing 32 bits
+  msg->height = 0xffffffffu;
+  EXPECT_EQ(CheckFrame(ViewOf(*msg)), SampleCheck::kTooLarge);
 }
 
 TEST(Convert, MalformedFramesAreRejected) {

@@ -23,8 +23,10 @@ void ExpectTransport(const TestDomain& domain, const Observer& observer, const s
   ASSERT_NE(pose, nullptr);
   ASSERT_NE(camera, nullptr);
   const std::string pose_detail = pose->detail, camera_detail = camera->detail;
-  const int shm_readers = domain.ShmEndpoints("etde/frame", true);
-  const int shm_writers = domain.ShmEndpoints("etde/frame", false);
+  // With shared memory the camera writes loaned etde/frame/shm samples (its etde/frame writer is
+  // the network fallback, never on iceoryx); etde-pose reads both topics.
+  const int shm_readers = domain.ShmEndpoints("etde/frame/shm", true);
+  const int shm_writers = domain.ShmEndpoints("etde/frame/shm", false);
   std::printf(
       "transport %s: iceoryx frame readers %d, writers %d; pose health \"%s\"; camera "
       "health \"%s\"\n",

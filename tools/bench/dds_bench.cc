@@ -17,6 +17,8 @@
 // --sched (default fifo:20, as deploy/etde@.service) applies to this process before any
 // participant exists, so every component, the pong and ddsperf inherit it.
 // Prints Markdown tables on stdout; progress on stderr.
+#include <dds/ddsc/dds_loan_api.h>
+#include <dds/ddsi/ddsi_serdata.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -25,8 +27,10 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -169,7 +173,8 @@ void ReadCameraStats(const std::string& path, PipelineResult& res) {
 }
 
 PipelineResult RunPipeline(int domain, double rate, std::uint64_t frames, double warmup_s,
-                           const std::string& logs, const std::string& scenario) {
+                           const std::string& logs, const std::string& scenario,
+                           const std::string& shm_frames) {
   PipelineResult res;
   res.rate = rate;
   res.frames = frames;
@@ -197,9 +202,9 @@ PipelineResult RunPipeline(int domain, double rate, std::uint64_t frames, double
   ReaderWaitSet waitset(participant.handle(), {reader, pose_reader, elbow_reader, tee_reader});
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   // 64 preloaded frames approaching the elbow (every path busy), cycled.
-  start("etde-camera",
-        {"--scenario", scenario, "--from", "4.6", "--preload", "64", "--rate", std::to_string(rate),
-         "--count", std::to_string(frames), "--stats", logs + "/etde-camera-stats.json"});
+  start("etde-camera", {"--scenario", scenario, "--from", "4.6", "--preload", "64", "--rate",
+                        std::to_string(rate), "--count", std::to_string(frames), "--stats",
+                        logs + "/etde-camera-stats.json", "--shm-frames", shm_frames});
 
   etde_msg_FrameReport msg{};
   etde_msg_PoseEstimate pose_msg{};
@@ -329,24 +334,32 @@ PipelineResult RunPipeline(int domain, double rate, std::uint64_t frames, double
 // FrameReport on etde/bench/report_ping|report_pong (the report topic's). The ping side writes
 // "ping" and reads "pong"; the pong side the other way round.
 enum class HopSide { kPing, kPong };
-enum class HopPayload { kFrame, kReport };
+enum class HopPayload { kFrame, kReport, kFrameShm };
 struct HopEndpoints {
   dds_entity_t reader;
   dds_entity_t writer;
 };
+// With kFrameShm a 640x480 PointCloudFrameShm on etde/bench/shm_ping|shm_pong (etde/frame/shm's
+// QoS), written into loaned chunks and read in place, as etde-camera and etde-pose do.
 HopEndpoints CreateHopEndpoints(Participant& participant, HopSide side, HopPayload payload) {
   const bool frame = payload == HopPayload::kFrame;
-  dds_qos_t* qos = MakeQos(frame ? Topic::kFrame : Topic::kReport, 0.1);
+  const bool shm = payload == HopPayload::kFrameShm;
+  dds_qos_t* qos = MakeQos(frame ? Topic::kFrame : shm ? Topic::kFrameShm : Topic::kReport, 0.1);
   dds_qset_deadline(qos, DDS_INFINITY);
   const auto topic = [&](const char* name) {
-    return Check(
-        dds_create_topic(participant.handle(),
-                         frame ? &etde_msg_PointCloudFrame_desc : &etde_msg_FrameReport_desc, name,
-                         qos, nullptr),
-        name);
+    return Check(dds_create_topic(participant.handle(),
+                                  frame ? &etde_msg_PointCloudFrame_desc
+                                  : shm ? &etde_msg_PointCloudFrameShm_desc
+                                        : &etde_msg_FrameReport_desc,
+                                  name, qos, nullptr),
+                 name);
   };
-  const dds_entity_t ping_t = topic(frame ? "etde/bench/ping" : "etde/bench/report_ping");
-  const dds_entity_t pong_t = topic(frame ? "etde/bench/pong" : "etde/bench/report_pong");
+  const dds_entity_t ping_t = topic(frame ? "etde/bench/ping"
+                                    : shm ? "etde/bench/shm_ping"
+                                          : "etde/bench/report_ping");
+  const dds_entity_t pong_t = topic(frame ? "etde/bench/pong"
+                                    : shm ? "etde/bench/shm_pong"
+                                          : "etde/bench/report_pong");
   const bool ping = side == HopSide::kPing;
   const HopEndpoints endpoints{
       Check(dds_create_reader(participant.handle(), ping ? pong_t : ping_t, qos, nullptr),
@@ -355,6 +368,33 @@ HopEndpoints CreateHopEndpoints(Participant& participant, HopSide side, HopPaylo
             "hop writer")};
   dds_delete_qos(qos);
   return endpoints;
+}
+
+// Takes one PointCloudFrameShm sample of `reader` in place (its chunk) and, with `echo`, writes
+// its header and points into a loaned chunk of `echo` (the one copy a frame's writer makes).
+// Returns the sample's frame index, or -1 when there was none.
+std::int64_t TakeShmFrame(dds_entity_t reader, dds_entity_t echo) {
+  ddsi_serdata* sd = nullptr;
+  dds_sample_info_t info;
+  if (Check(dds_takecdr(reader, &sd, 1, &info, DDS_ANY_STATE), "taking a frame") <= 0) return -1;
+  std::int64_t index = -2;
+  if (info.valid_data && sd->iox_chunk != nullptr) {
+    const auto& in = *static_cast<const etde_msg_PointCloudFrameShm*>(sd->iox_chunk);
+    index = static_cast<std::int64_t>(in.frame_index);
+    void* chunk = nullptr;
+    if (echo != 0 && dds_loan_sample(echo, &chunk) == DDS_RETCODE_OK) {
+      auto& out = *static_cast<etde_msg_PointCloudFrameShm*>(chunk);
+      const FrameSampleView v = ViewOf(in);
+      std::memcpy(&out, &in, offsetof(etde_msg_PointCloudFrameShm, xyzi));
+      std::memcpy(out.xyzi, v.xyzi, v.xyzi_length * sizeof(float));
+      dds_write(echo, chunk);
+    }
+  }
+  ddsi_serdata_unref(sd);
+  return index;
+}
+bool EchoShmFrame(dds_entity_t reader, dds_entity_t writer) {
+  return TakeShmFrame(reader, writer) != -1;
 }
 
 // Pong side of a hop: echoes every ping sample back.
@@ -369,6 +409,11 @@ int RunPong(int domain, HopPayload payload) {
   dds_sample_info_t info;
   while (!StopRequested()) {
     waitset.Wait(DDS_MSECS(100));
+    if (payload == HopPayload::kFrameShm) {
+      while (EchoShmFrame(reader, writer)) {
+      }
+      continue;
+    }
     while (TakeNext(reader, msg, info)) {
       if (info.valid_data) dds_write(writer, msg);
     }
@@ -426,9 +471,11 @@ HopStats SummarizeHop(const std::vector<std::pair<int, double>>& samples) {
 
 HopStats RunHop(int domain, double rate, int samples, const std::string& self,
                 const std::string& logs, HopPayload payload = HopPayload::kFrame) {
-  const bool frame_payload = payload == HopPayload::kFrame;
   std::vector<std::string> pong_argv = {self, "--pong", "--domain", std::to_string(domain)};
-  if (!frame_payload) pong_argv.push_back("--pong-report");
+  if (payload == HopPayload::kReport) pong_argv.push_back("--pong-report");
+  if (payload == HopPayload::kFrameShm) pong_argv.push_back("--pong-shm");
+  const bool shm_payload = payload == HopPayload::kFrameShm;
+  const bool frame_payload = payload == HopPayload::kFrame;
   const pid_t pong = Spawn(
       {.argv = pong_argv, .log = logs + "/pong.log", .env = {}, .netns = {}, .in_child = nullptr});
   std::vector<std::pair<int, double>> hops;
@@ -455,7 +502,13 @@ HopStats RunHop(int domain, double rate, int samples, const std::string& self,
       if (i % per_window == 0) load.Sample();
       frame.meta.index = static_cast<std::uint64_t>(i);
       const std::int64_t t = MonotonicNs();
-      if (frame_payload) {
+      if (shm_payload) {
+        void* chunk = nullptr;
+        if (dds_loan_sample(writer, &chunk) == DDS_RETCODE_OK) {
+          FrameToShmWire(frame, "bench", t, *static_cast<etde_msg_PointCloudFrameShm*>(chunk));
+          dds_write(writer, chunk);
+        }
+      } else if (frame_payload) {
         FrameToWire(frame, "bench", t, out);
         dds_write(writer, &out);
       } else {
@@ -467,7 +520,10 @@ HopStats RunHop(int domain, double rate, int samples, const std::string& self,
       bool got = false;
       while (!got && MonotonicNs() < until) {
         waitset.Wait(DDS_MSECS(50));
-        if (frame_payload) {
+        if (shm_payload) {
+          for (std::int64_t got_index; (got_index = TakeShmFrame(reader, 0)) != -1;)
+            if (got_index == static_cast<std::int64_t>(frame.meta.index)) got = true;
+        } else if (frame_payload) {
           while (TakeNext(reader, &in, info))
             if (info.valid_data && in.frame_index == frame.meta.index) got = true;
         } else {
@@ -839,37 +895,50 @@ void StartRoudi(const std::string& logs) {
 // both), and the frame hop's ratio to ddsperf on the same transport.
 void PrintTransportComparison(const std::vector<TransportRun>& runs) {
   const TransportRun* udp = nullptr;
-  const TransportRun* shm = nullptr;
-  for (const TransportRun& r : runs) (r.transport == "udp" ? udp : shm) = &r;
-  if (udp == nullptr || shm == nullptr) return;
+  std::vector<const TransportRun*> others;
+  for (const TransportRun& r : runs) {
+    if (r.transport == "udp") {
+      udp = &r;
+    } else {
+      others.push_back(&r);
+    }
+  }
+  if (udp == nullptr || others.empty()) return;
   std::printf(
-      "\n## Shared memory (shm) against loopback UDP (udp), same run\n\n"
+      "\n## Shared memory against loopback UDP (udp), same run\n\n"
       "CPU ms per frame: CPU %% of a core / 100 x 1000 / rate, from /proc/<pid>/stat over the "
       "measured frames; camera + pose is the frame path (pose includes its ~0.3 ms of "
-      "estimation per frame on both transports).\n\n"
-      "| rate | camera->report p50 / p99 ms udp | ... shm | lost udp / shm | CPU ms/frame "
-      "camera + pose udp | ... shm | shm / udp | camera alone shm / udp |\n"
-      "|---|---|---|---|---|---|---|---|\n");
+      "estimation per frame on every transport).\n\n"
+      "| rate | transport | camera->report p50 / p99 ms | ... udp | lost / udp | CPU ms/frame "
+      "camera + pose | ... udp | / udp | camera alone / udp |\n"
+      "|---|---|---|---|---|---|---|---|---|\n");
   const auto per_frame = [](const PipelineResult& r, const char* exe) {
     return r.cpu_percent.at(exe) / 100.0 * 1000.0 / r.rate;
   };
-  for (std::size_t i = 0; i < udp->results.size() && i < shm->results.size(); ++i) {
-    const PipelineResult& u = udp->results[i];
-    const PipelineResult& m = shm->results[i];
-    const double cu = per_frame(u, "etde-camera") + per_frame(u, "etde-pose");
-    const double cm = per_frame(m, "etde-camera") + per_frame(m, "etde-pose");
-    const double camu = per_frame(u, "etde-camera"), camm = per_frame(m, "etde-camera");
-    std::printf(
-        "| %.0f Hz | %.2f / %.2f | %.2f / %.2f | %llu / %llu | %.2f | %.2f | %.2f | %.2f |\n",
-        u.rate, u.latency_ms.p50, u.latency_ms.p99, m.latency_ms.p50, m.latency_ms.p99,
-        static_cast<unsigned long long>(u.frames - std::min(u.frames, u.reports)),
-        static_cast<unsigned long long>(m.frames - std::min(m.frames, m.reports)), cu, cm,
-        cu > 0 ? cm / cu : 0.0, camu > 0 ? camm / camu : 0.0);
+  for (std::size_t i = 0; i < udp->results.size(); ++i) {
+    for (const TransportRun* shm : others) {
+      if (i >= shm->results.size()) continue;
+      const PipelineResult& u = udp->results[i];
+      const PipelineResult& m = shm->results[i];
+      const double cu = per_frame(u, "etde-camera") + per_frame(u, "etde-pose");
+      const double cm = per_frame(m, "etde-camera") + per_frame(m, "etde-pose");
+      const double camu = per_frame(u, "etde-camera"), camm = per_frame(m, "etde-camera");
+      std::printf(
+          "| %.0f Hz | %s | %.2f / %.2f | %.2f / %.2f | %llu / %llu | %.2f | %.2f | %.2f | %.2f "
+          "|\n",
+          u.rate, shm->transport.c_str(), m.latency_ms.p50, m.latency_ms.p99, u.latency_ms.p50,
+          u.latency_ms.p99,
+          static_cast<unsigned long long>(m.frames - std::min(m.frames, m.reports)),
+          static_cast<unsigned long long>(u.frames - std::min(u.frames, u.reports)), cm, cu,
+          cu > 0 ? cm / cu : 0.0, camu > 0 ? camm / camu : 0.0);
+    }
   }
   std::printf(
       "\n| frame hop | etde mean / median window p50 / p99 ms | ddsperf mean / median window "
       "p50 / p99 ms | ratio etde/ddsperf median window p50 |\n|---|---|---|---|\n");
-  for (const TransportRun* r : {udp, shm}) {
+  std::vector<const TransportRun*> all = {udp};
+  all.insert(all.end(), others.begin(), others.end());
+  for (const TransportRun* r : all) {
     std::printf(
         "| %s | %.2f / %.2f / %.2f | %.2f / %.2f / %.2f | %.2f |\n", r->transport.c_str(),
         r->ours.mean, r->ours.median_window_p50, r->ours.median_window_p99, r->ref.mean,
@@ -887,7 +956,7 @@ int main(int argc, char** argv) {
   std::vector<double> rates = {10.0, 30.0};
   std::vector<std::uint64_t> frames = {300, 3000};
   int hop_samples = 300;
-  bool pong = false, pong_report = false, skip_pipeline = false;
+  bool pong = false, pong_report = false, pong_shm = false, skip_pipeline = false;
   std::vector<std::string> security;
   int domain = -1;
   double warmup_s = 1.0;
@@ -911,11 +980,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> transports = {"udp"};
   app.add_option("--transport", transports,
                  "the camera->ETDE transports to measure, each with the pipeline and the frame "
-                 "hop against ddsperf, in this order in one run: udp (the loopback profile) and "
+                 "hop against ddsperf, in this order in one run: udp (the loopback profile), "
                  "shm (+ deploy/cyclonedds-shm.xml, Cyclone's iceoryx path, with a RouDi of "
-                 "deploy/roudi.toml started and stopped by the bench); with both, also the "
-                 "comparison table (default udp)")
-      ->check(CLI::IsMember({"udp", "shm"}));
+                 "deploy/roudi.toml started and stopped by the bench; frames serialised into "
+                 "the chunk: etde-camera --shm-frames serialised) and shm-loan (the same, frames "
+                 "in loaned chunks of etde/frame/shm, read in place: --shm-frames loan; the hop "
+                 "then ping-pongs PointCloudFrameShm the same way); with udp and another, also "
+                 "the comparison table (default udp)")
+      ->check(CLI::IsMember({"udp", "shm", "shm-loan"}));
   bool multihost = false;
   app.add_flag("--multihost", multihost,
                "also run the pipeline across deploy/netns-lab's namespaces (root; pig-main: "
@@ -938,6 +1010,8 @@ int main(int argc, char** argv) {
                  "bound on each process's RSS growth after the first interval, MB (default 1)");
   app.add_flag("--pong", pong, "internal: the echo side of the frame hop");
   app.add_flag("--pong-report", pong_report, "internal: with --pong, echo reports, not frames");
+  app.add_flag("--pong-shm", pong_shm,
+               "internal: with --pong, echo PointCloudFrameShm samples in loaned chunks");
   app.add_option("--security", security,
                  "also measure what DDS Security costs, for the frame hop and a report hop at "
                  "30 Hz, in each of these modes: none (no DDS Security), open (authenticated, "
@@ -948,7 +1022,11 @@ int main(int argc, char** argv) {
   if (const auto rc = etde::io::ParseCommandLine(app, argc, argv)) return *rc;
   g_bin_dir = ETDE_BIN_DIR;
   return etde::io::RunReportingErrors("etde-dds-bench", [&]() -> int {
-    if (pong) return RunPong(domain, pong_report ? HopPayload::kReport : HopPayload::kFrame);
+    if (pong) {
+      return RunPong(domain, pong_report ? HopPayload::kReport
+                             : pong_shm  ? HopPayload::kFrameShm
+                                         : HopPayload::kFrame);
+    }
     if (rates.size() != frames.size())
       throw etde::io::ConfigError("--rates and --frames differ in length");
     if (warmup_s < 0) throw etde::io::ConfigError("--warmup: must be >= 0 s");
@@ -990,12 +1068,15 @@ int main(int argc, char** argv) {
     // against ddsperf, all with that transport's profile; shm with a RouDi of the bench's own.
     const bool hops = !multihost;
     std::vector<TransportRun> runs;
+    bool roudi_started = false;
     for (const std::string& transport : transports) {
       TransportRun run;
       run.transport = transport;
       std::string uri = config.uri;
-      if (transport == "shm") {
-        StartRoudi(logs);
+      const bool shm = transport != "udp";
+      if (shm) {
+        if (!roudi_started) StartRoudi(logs);
+        roudi_started = true;
         uri += ",file://" + std::string(ETDE_SOURCE_DIR) + "/deploy/cyclonedds-shm.xml";
       }
       setenv("CYCLONEDDS_URI", uri.c_str(), 1);  // our participants and every child's
@@ -1005,16 +1086,17 @@ int main(int argc, char** argv) {
                        rates[i], static_cast<unsigned long long>(frames[i]));
           run.results.push_back(
               RunPipeline(domain, rates[i], frames[i], warmup_s, logs,
-                          std::string(ETDE_SOURCE_DIR) + "/config/scenarios/prototype.yaml"));
+                          std::string(ETDE_SOURCE_DIR) + "/config/scenarios/prototype.yaml",
+                          transport == "shm" ? "serialised" : "loan"));
         }
       }
       if (hops) {
-        std::fprintf(stderr, "%s: frame hop (etde PointCloudFrame ping-pong, 30 Hz)...\n",
-                     transport.c_str());
-        run.ours = RunHop(domain, 30.0, hop_samples, "/proc/self/exe", logs);
+        std::fprintf(stderr, "%s: frame hop (etde %s ping-pong, 30 Hz)...\n", transport.c_str(),
+                     transport == "shm-loan" ? "PointCloudFrameShm" : "PointCloudFrame");
+        run.ours = RunHop(domain, 30.0, hop_samples, "/proc/self/exe", logs,
+                          transport == "shm-loan" ? HopPayload::kFrameShm : HopPayload::kFrame);
         std::fprintf(stderr, "%s: ddsperf ping/pong, size 4915200, 30 Hz...\n", transport.c_str());
-        run.ref =
-            RunDdsperf(domain, 30.0, std::max(5, hop_samples / 30) + 1, logs, transport == "shm");
+        run.ref = RunDdsperf(domain, 30.0, std::max(5, hop_samples / 30) + 1, logs, shm);
       }
       runs.push_back(std::move(run));
     }
@@ -1180,7 +1262,7 @@ int main(int argc, char** argv) {
           "scheduling %s, malloc %s)\n\n",
           run.transport.c_str(),
           config.full ? "cyclonedds-loopback.xml" : "cyclonedds-loopback-nomin.xml",
-          run.transport == "shm" ? " + cyclonedds-shm.xml, RouDi deploy/roudi.toml" : "",
+          run.transport == "udp" ? "" : " + cyclonedds-shm.xml, RouDi deploy/roudi.toml",
           sched_note.c_str(), glibc_malloc ? "glibc defaults" : "RetainFreedMemory");
       if (!results.empty()) {
         std::printf(
@@ -1239,14 +1321,13 @@ int main(int argc, char** argv) {
           "ms | max ms | p50 / p99 over samples ms | load avg min / mean / max |\n");
       std::printf("|---|---|---|---|---|---|---|---|---|\n");
       std::printf(
-          "| etde PointCloudFrame ping-pong | %zu | %zu | %.2f | %.2f | %.2f | %.2f | %.2f / %.2f "
-          "| "
-          "%s |\n",
-          ours.n, ours.windows, ours.mean, ours.median_window_p50, ours.median_window_p99, ours.max,
+          "| etde %s ping-pong | %zu | %zu | %.2f | %.2f | %.2f | %.2f | %.2f / %.2f | %s |\n",
+          run.transport == "shm-loan" ? "PointCloudFrameShm (loaned)" : "PointCloudFrame", ours.n,
+          ours.windows, ours.mean, ours.median_window_p50, ours.median_window_p99, ours.max,
           ours.pooled.p50, ours.pooled.p99, ours.load.c_str());
       std::printf(
           "| ddsperf%s ping/pong KS 4915200 B | %zu | %zu | %.2f | %.2f | %.2f | %.2f | - | %s |\n",
-          run.transport == "shm" ? " -L" : "", ref.n, ref.windows, ref.mean, ref.median_window_p50,
+          run.transport == "udp" ? "" : " -L", ref.n, ref.windows, ref.mean, ref.median_window_p50,
           ref.median_window_p99, ref.max, ref.load.c_str());
       std::printf(
           "\nframe hop ratio etde/ddsperf (%s): median window p50 %.2f, mean %.2f, median window "

@@ -207,13 +207,34 @@ std::string_view ToString(SampleCheck check) {
   return "unknown";
 }
 
-SampleCheck CheckFrame(const etde_msg_PointCloudFrame& msg) {
+FrameSampleView ViewOf(const etde_msg_PointCloudFrame& msg) {
+  return {msg.frame_index, msg.stamp_ns, msg.has_stamp, msg.publish_ns,   msg.odometer_m,
+          msg.gravity,     msg.width,    msg.height,    msg.xyzi._buffer, msg.xyzi._length};
+}
+
+FrameSampleView ViewOf(const etde_msg_PointCloudFrameShm& msg) {
+  constexpr std::uint64_t kFloats = sizeof msg.xyzi / sizeof msg.xyzi[0];
+  static_assert(kFloats == 4ull * etde_msg_SHM_FRAME_MAX_POINTS, "xyzi holds 4 floats per point");
+  const std::uint64_t floats = 4ull * msg.width * msg.height;
+  return {msg.frame_index,
+          msg.stamp_ns,
+          msg.has_stamp,
+          msg.publish_ns,
+          msg.odometer_m,
+          msg.gravity,
+          msg.width,
+          msg.height,
+          msg.xyzi,
+          msg.width <= etde_msg_SHM_FRAME_MAX_POINTS && floats <= kFloats ? floats : kFloats};
+}
+
+SampleCheck CheckFrame(const FrameSampleView& msg) {
   const std::uint64_t n = static_cast<std::uint64_t>(msg.width) * msg.height;
   if (msg.width > kMaxFramePoints || msg.height > kMaxFramePoints || n > kMaxFramePoints) {
     return SampleCheck::kTooLarge;
   }
-  if (n == 0 && msg.xyzi._length == 0) return SampleCheck::kEmpty;
-  if (static_cast<std::uint64_t>(msg.xyzi._length) != 4 * n) return SampleCheck::kCountMismatch;
+  if (n == 0 && msg.xyzi_length == 0) return SampleCheck::kEmpty;
+  if (msg.xyzi_length != 4 * n) return SampleCheck::kCountMismatch;
   const double g = std::sqrt(msg.gravity.x * msg.gravity.x + msg.gravity.y * msg.gravity.y +
                              msg.gravity.z * msg.gravity.z);
   if (!Finite(msg.odometer_m) || !Finite(g) || g < 0.5 || g > 1.5 ||
@@ -223,8 +244,12 @@ SampleCheck CheckFrame(const etde_msg_PointCloudFrame& msg) {
   return SampleCheck::kOk;
 }
 
-void FrameToWire(const Frame& frame, std::string_view sensor_id, std::int64_t publish_ns,
-                 etde_msg_PointCloudFrame& msg) {
+namespace {
+
+// The header fields of either frame type (PointCloudFrame, PointCloudFrameShm).
+template <typename FrameMsg>
+void FrameHeaderToWire(const Frame& frame, std::string_view sensor_id, std::int64_t publish_ns,
+                       FrameMsg& msg) {
   std::snprintf(msg.sensor_id, sizeof msg.sensor_id, "%.*s", static_cast<int>(sensor_id.size()),
                 sensor_id.data());
   msg.frame_index = frame.meta.index;
@@ -235,6 +260,13 @@ void FrameToWire(const Frame& frame, std::string_view sensor_id, std::int64_t pu
   msg.gravity = {frame.meta.gravity.x(), frame.meta.gravity.y(), frame.meta.gravity.z()};
   msg.width = frame.width;
   msg.height = frame.height;
+}
+
+}  // namespace
+
+void FrameToWire(const Frame& frame, std::string_view sensor_id, std::int64_t publish_ns,
+                 etde_msg_PointCloudFrame& msg) {
+  FrameHeaderToWire(frame, sensor_id, publish_ns, msg);
   // PointXYZI is four packed float32 (static_assert in frame.h): borrow it as float[4n].
   msg.xyzi._buffer = const_cast<float*>(reinterpret_cast<const float*>(frame.points.data()));
   msg.xyzi._length = static_cast<std::uint32_t>(4 * frame.points.size());
@@ -242,13 +274,23 @@ void FrameToWire(const Frame& frame, std::string_view sensor_id, std::int64_t pu
   msg.xyzi._release = false;
 }
 
-void WireToFrame(const etde_msg_PointCloudFrame& msg, Frame& frame) {
+bool FitsShmFrame(const Frame& frame) {
+  return frame.points.size() <= etde_msg_SHM_FRAME_MAX_POINTS;
+}
+
+void FrameToShmWire(const Frame& frame, std::string_view sensor_id, std::int64_t publish_ns,
+                    etde_msg_PointCloudFrameShm& msg) {
+  FrameHeaderToWire(frame, sensor_id, publish_ns, msg);
+  std::memcpy(msg.xyzi, frame.points.data(), frame.points.size() * sizeof(PointXYZI));
+}
+
+void WireToFrame(const FrameSampleView& msg, Frame& frame) {
   frame.width = msg.width;
   frame.height = msg.height;
-  const std::size_t n = msg.xyzi._length / 4;
+  const std::size_t n = msg.xyzi_length / 4;
   if (frame.points.size() != n) frame.points.resize(n);
   // PointXYZI is four packed float32 with default member initializers only (frame.h).
-  std::memcpy(static_cast<void*>(frame.points.data()), msg.xyzi._buffer, n * sizeof(PointXYZI));
+  std::memcpy(static_cast<void*>(frame.points.data()), msg.xyzi, n * sizeof(PointXYZI));
   frame.meta.index = msg.frame_index;
   frame.meta.stamp_ns = msg.stamp_ns;
   frame.meta.has_stamp = msg.has_stamp;

@@ -34,6 +34,8 @@ const dds_topic_descriptor_t* DescriptorOf(Topic topic) {
       return &etde_msg_FeatureTracks_desc;
     case Topic::kPreview:
       return &etde_msg_PreviewCloud_desc;
+    case Topic::kFrameShm:
+      return &etde_msg_PointCloudFrameShm_desc;
   }
   return nullptr;
 }

@@ -7,6 +7,7 @@ namespace etde::dds {
 ReaderWaitSet::ReaderWaitSet(dds_entity_t participant, std::initializer_list<dds_entity_t> readers)
     : waitset_(Check(dds_create_waitset(participant), "creating a waitset")) {
   for (dds_entity_t reader : readers) {
+    if (reader == 0) continue;  // a reader the component does not have (e.g. no shared memory)
     // A read condition triggers on data only (the reader itself would also trigger on the
     // deadline and liveliness statuses, which the health reporter polls).
     const dds_entity_t cond =

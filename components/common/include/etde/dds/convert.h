@@ -31,13 +31,45 @@ enum class SampleCheck {
 };
 std::string_view ToString(SampleCheck check);
 
-SampleCheck CheckFrame(const etde_msg_PointCloudFrame& msg);
+// A frame sample's fields, whichever wire type carried it: etde/frame's PointCloudFrame (a
+// sequence) or etde/frame/shm's PointCloudFrameShm (a fixed array, read in place in its shared
+// memory chunk). CheckFrame and WireToFrame work on this, so both types are validated and turned
+// into core input by the same code. `xyzi` points into the sample; `xyzi_length` floats.
+struct FrameSampleView {
+  std::uint64_t frame_index = 0;
+  std::int64_t stamp_ns = 0;
+  bool has_stamp = false;
+  std::int64_t publish_ns = 0;
+  double odometer_m = 0;
+  etde_msg_Vector3 gravity{};
+  std::uint32_t width = 0, height = 0;
+  const float* xyzi = nullptr;
+  std::uint64_t xyzi_length = 0;
+};
+FrameSampleView ViewOf(const etde_msg_PointCloudFrame& msg);
+// xyzi_length is 4 × width × height when that fits the array (etde_msg_SHM_FRAME_MAX_POINTS), else
+// the array's length (CheckFrame then finds the count mismatch).
+FrameSampleView ViewOf(const etde_msg_PointCloudFrameShm& msg);
+
+SampleCheck CheckFrame(const FrameSampleView& frame);
+inline SampleCheck CheckFrame(const etde_msg_PointCloudFrame& msg) {
+  return CheckFrame(ViewOf(msg));
+}
 
 // Borrows frame.points for msg.xyzi. `sensor_id` is truncated to the IDL bound.
 void FrameToWire(const Frame& frame, std::string_view sensor_id, std::int64_t publish_ns,
                  etde_msg_PointCloudFrame& msg);
+// Whether a frame fits a PointCloudFrameShm (at most 640 × 480 points).
+bool FitsShmFrame(const Frame& frame);
+// Fills `msg` (a loaned chunk) with the frame: the header fields and the frame's points, the
+// only copy on the way to ETDE. Requires FitsShmFrame(frame).
+void FrameToShmWire(const Frame& frame, std::string_view sensor_id, std::int64_t publish_ns,
+                    etde_msg_PointCloudFrameShm& msg);
 // Copies a CheckFrame-valid sample into `frame`, reusing its capacity.
-void WireToFrame(const etde_msg_PointCloudFrame& msg, Frame& frame);
+void WireToFrame(const FrameSampleView& sample, Frame& frame);
+inline void WireToFrame(const etde_msg_PointCloudFrame& msg, Frame& frame) {
+  WireToFrame(ViewOf(msg), frame);
+}
 
 void PoseToWire(const PoseResult& pose, etde_msg_PoseResult& msg);
 PoseResult PoseFromWire(const etde_msg_PoseResult& msg);

@@ -25,9 +25,10 @@ enum class Topic : int {
   kReport,
   kHealth,
   kFeature,
-  kPreview,  // the last: kNumTopics counts up to it
+  kPreview,
+  kFrameShm,  // the last: kNumTopics counts up to it
 };
-inline constexpr int kNumTopics = static_cast<int>(Topic::kPreview) + 1;
+inline constexpr int kNumTopics = static_cast<int>(Topic::kFrameShm) + 1;
 
 enum class Reliability { kReliable, kBestEffort };
 enum class Durability { kVolatile, kTransientLocal };
@@ -70,6 +71,8 @@ inline constexpr std::array<TopicQos, kNumTopics> kQosTable = {{
    Durability::kVolatile, "the tracks after every fused report, like etde/report: reliable and as deep, so the controller sees every close; each sample carries the whole state, so volatile"},
   {Topic::kPreview, "etde/preview", "etde::msg::PreviewCloud", Reliability::kReliable, 1, 0, 0, 0, 1.0,
    Durability::kVolatile, "<= 1 Hz, <= 50 kB, for the surface: reliable so a lossy tether repairs a sample (best-effort loses one whenever any of its ~33 IP fragments is lost); keep-last 1 so the writer holds only the newest (48 kB) and drops an unacknowledged older one: Cyclone never throttles a keep-last writer, so a stopped or slow surface never blocks it (tests/dds preview_test.cc); no deadline: there is none while the pose is untrusted, which is no fault (the monitor shows its age)"},
+  {Topic::kFrameShm, "etde/frame/shm", "etde::msg::PointCloudFrameShm", Reliability::kReliable, 2, 0, 0, 2.5, 1.0,
+   Durability::kVolatile, "etde/frame on shared memory (a frame of <= 640x480 points, camera and ETDE on one machine): a fixed-size type, so the camera writes into a loaned chunk and ETDE reads it in place; the QoS of etde/frame, for the same reasons"},
 }};
 // clang-format on
 

@@ -10,6 +10,7 @@ namespace etde::dds {
 
 class ReaderWaitSet {
  public:
+  // A reader of 0 (one the component does not have) is left out.
   ReaderWaitSet(dds_entity_t participant, std::initializer_list<dds_entity_t> readers);
   ~ReaderWaitSet();
   ReaderWaitSet(const ReaderWaitSet&) = delete;

@@ -58,21 +58,28 @@ struct Boards {
   // identity named like it (etde-pose: pose), appended to its profile.
   std::string pki;
 
-  std::string Fragment(const std::string& exe) const {
-    return pki.empty() ? std::string()
-                       : ",file://" + pki + "/" + exe.substr(5) + "/cyclonedds-security.xml";
+  std::string Fragment(const std::string& host, const std::string& exe) const {
+    std::string f = pki.empty()
+                        ? std::string()
+                        : ",file://" + pki + "/" + exe.substr(5) + "/cyclonedds-security.xml";
+    if (host == shm_host && (exe == "etde-camera" || exe == "etde-pose"))
+      f += ",file://" + SourceDir() + "/deploy/cyclonedds-shm.xml";
+    return f;
   }
   pid_t Start(const std::string& host, const std::string& network, const std::string& exe,
               std::vector<std::string> args, const std::string& log) {
     const int domain = network == "tether" ? lab.tether_domain : lab.onboard_domain;
     args.insert(args.begin(), {"--domain", std::to_string(domain)});
     args.insert(args.end(), extra.begin(), extra.end());
-    const pid_t pid = procs.StartIn(lab.Ns(host), {lab.ProfileEnv(host, network) + Fragment(exe)},
-                                    exe, args, dir + "/" + log);
+    const pid_t pid =
+        procs.StartIn(lab.Ns(host), {lab.ProfileEnv(host, network) + Fragment(host, exe)}, exe,
+                      args, dir + "/" + log);
     pids.push_back(pid);
     return pid;
   }
   std::vector<std::string> pose_args;  // e.g. --stage-log FILE
+  // Shared memory (deploy/cyclonedds-shm.xml) for the camera and ETDE on this host, or none.
+  std::string shm_host = {};
 
   void StartWorkers() {
     Start("pig-aux", "onboard", "etde-elbow", {}, "elbow.log");
@@ -80,11 +87,11 @@ struct Boards {
     Start("pig-main", "onboard", "etde-pose", pose_args, "pose.log");
   }
   void StartTether() {
-    Start(
-        "pig-main", "onboard", "etde-tether",
-        {"--tether-config", "file://" + lab.Profile("pig-main", "tether") + Fragment("etde-tether"),
-         "--tether-domain", std::to_string(lab.tether_domain)},
-        "tether.log");
+    Start("pig-main", "onboard", "etde-tether",
+          {"--tether-config",
+           "file://" + lab.Profile("pig-main", "tether") + Fragment("pig-main", "etde-tether"),
+           "--tether-domain", std::to_string(lab.tether_domain)},
+          "tether.log");
   }
   pid_t StartMonitor(const std::string& host, const std::string& network, const std::string& name) {
     return Start(
@@ -280,6 +287,53 @@ std::vector<std::string> LiveCamera(const std::string& rate_hz) {
           "camera.width=160",
           "--scenario-set",
           "camera.height=120"};
+}
+
+// Shared memory on the camera's board and the network to the others (issue 14): the camera and
+// ETDE in pig-main with deploy/cyclonedds-shm.xml and a RouDi, EDE/TDE in pig-aux and the monitor
+// on the surface over the network; the surface's reports are etde-offline's. Network namespaces
+// share /tmp and /dev/shm, so one RouDi serves the namespace (iceoryx 2.0's is one per machine;
+// this executable's tests are RUN_SERIAL, so no other test's RouDi runs meanwhile).
+TEST(Multihost, SharedMemoryOnTheCameraBoardEqualsOffline) {
+  const std::string dir = TempDir("multihost_shm");
+  const OfflineReference ref = MakeOfflineReference(dir, kElbowApproach);
+  ASSERT_EQ(ref.error, "");
+  ASSERT_GT(ref.reports.size(), 30u);
+  std::vector<pid_t> pids;
+  {
+    Roudi roudi(SourceDir() + "/deploy/roudi.toml", dir + "/roudi.log");
+    ASSERT_TRUE(roudi.up()) << "RouDi did not come up; see " << dir << "/roudi.log";
+    Lab lab("mhs", dir);
+    ASSERT_EQ(lab.error(), "");
+    ProcessGroup procs;
+    Boards boards{lab, procs, dir, {}, {}, {}, {}};
+    boards.shm_host = "pig-main";
+    ASSERT_TRUE(boards.StartAndWaitForSurface(30.0))
+        << "the surface monitor did not see every component; logs in " << dir;
+    const pid_t camera =
+        boards.Start("pig-main", "onboard", "etde-camera",
+                     {"--recording", ref.recording, "--wait-readers", "1"}, "camera.log");
+    ASSERT_TRUE(WaitFor(
+        [&] { return ReadLines(dir + "/surface_reports.jsonl").size() >= ref.reports.size(); },
+        30.0 + 0.1 * static_cast<double>(ref.reports.size())))
+        << "the surface got " << ReadLines(dir + "/surface_reports.jsonl").size() << " of "
+        << ref.reports.size() << " reports; logs in " << dir;
+    EXPECT_EQ(procs.Wait(camera, 10.0), 0);
+    procs.StopAll();
+    pids = boards.pids;
+    EXPECT_EQ(lab.DownAndCheck(pids), "");
+  }
+  ExpectSurfaceReportsEqualOffline(dir, ref);
+  // The frames went into loaned chunks (etde-camera says which path it took), and neither the
+  // camera nor ETDE fell back to the network.
+  const auto logged = [&](const std::string& log, const std::string& text) {
+    for (const std::string& line : ReadLines(dir + "/" + log))
+      if (line.find(text) != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(logged("camera.log", "loaned etde/frame/shm samples")) << "logs in " << dir;
+  EXPECT_FALSE(logged("camera.log", "shared memory off")) << "logs in " << dir;
+  EXPECT_FALSE(logged("pose.log", "shared memory off")) << "logs in " << dir;
 }
 
 TEST(Multihost, OnboardLinkLostDegradesThenRecovers) {

@@ -29,6 +29,7 @@
 
 #include "etde/dds/clock.h"
 #include "etde/dds/convert.h"
+#include "etde/dds/frame_input.h"
 #include "etde/dds/qos.h"
 #include "etde/dds/reader_waitset.h"
 #include "etde/dds/roudi_pools.h"
@@ -64,7 +65,9 @@ class KillTest : public ::testing::Test {
     shm_before_ = ShmEntries();
     observer_ = std::make_unique<Observer>(domain_->domain, kPeriod);
     if (observer_->participant().transport().shared_memory) pools_before_ = ReadRoudiPools(3.0);
-    frame_reader_ = observer_->participant().CreateReader(Topic::kFrame);
+    // Both frame topics, as ETDE reads them (the camera loans etde/frame/shm chunks on shared
+    // memory).
+    frames_in_ = std::make_unique<FrameInput>(observer_->participant());
     pids_["pose"] = procs_.Start("etde-pose", {}, dir_ + "/pose.log");
     pids_["elbow"] = procs_.Start("etde-elbow", {}, dir_ + "/elbow.log");
     pids_["tee"] = procs_.Start("etde-tee", {}, dir_ + "/tee.log");
@@ -87,6 +90,7 @@ class KillTest : public ::testing::Test {
   void TearDown() override {
     procs_.StopAll();
     if (!pools_before_.empty()) ExpectNoChunkLeft();
+    frames_in_.reset();
     observer_.reset();
     for (pid_t pid : started_) {
       EXPECT_NE(::kill(-pid, 0), 0) << "process group " << pid << " still exists";
@@ -105,7 +109,7 @@ class KillTest : public ::testing::Test {
   // RouDi frees a killed process's chunks when its monitoring notices (~1.5 s): wait for the
   // pools to be back where they were, at most 6 s.
   void ExpectNoChunkLeft() {
-    dds_delete(frame_reader_);  // the observer's own frame reader holds chunks too
+    frames_in_.reset();  // the observer's own frame readers hold chunks too
     std::vector<RoudiPool> now;
     const auto same = [&] {
       if (now.size() != pools_before_.size()) return false;
@@ -167,9 +171,9 @@ class KillTest : public ::testing::Test {
     const std::int64_t until = Observer::Now() + static_cast<std::int64_t>(seconds * 1e9);
     do {
       observer_->Pump(0.01);
-      dds_sample_info_t info;
-      while (TakeNext(frame_reader_, &frame_msg_, info)) {
-        if (info.valid_data) frames_.push_back({frame_msg_.frame_index, Observer::Now()});
+      FrameInput::Sample frame;
+      while (frames_in_ && frames_in_->Take(frame)) {
+        if (frame.info.valid_data) frames_.push_back({frame.view.frame_index, Observer::Now()});
       }
     } while (Observer::Now() < until);
   }
@@ -181,9 +185,6 @@ class KillTest : public ::testing::Test {
       Pump(0.02);
     }
     return true;
-  }
-  ~KillTest() override {
-    dds_sample_free(&frame_msg_, &etde_msg_PointCloudFrame_desc, DDS_FREE_CONTENTS);
   }
 
   int CompleteAfter(std::int64_t t) const {
@@ -264,8 +265,7 @@ class KillTest : public ::testing::Test {
   ProcessGroup procs_;
   std::map<std::string, pid_t> pids_;
   std::vector<pid_t> started_;
-  dds_entity_t frame_reader_ = 0;
-  etde_msg_PointCloudFrame frame_msg_{};
+  std::unique_ptr<FrameInput> frames_in_;
   std::vector<FrameSeen> frames_;
 };
 

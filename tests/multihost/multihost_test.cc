@@ -173,6 +173,25 @@ double Percentile(std::vector<double> v, double p) {
   return v[i];
 }
 
+// Replays the reference's recording from pig-main's camera until the surface monitor has every
+// report, then waits for the camera to exit (0).
+::testing::AssertionResult ReplayUntilSurfaceHasAll(Boards& boards, const OfflineReference& ref) {
+  const std::string& dir = boards.dir;
+  const pid_t camera =
+      boards.Start("pig-main", "onboard", "etde-camera",
+                   {"--recording", ref.recording, "--wait-readers", "1"}, "camera.log");
+  if (!WaitFor(
+          [&] { return ReadLines(dir + "/surface_reports.jsonl").size() >= ref.reports.size(); },
+          30.0 + 0.1 * static_cast<double>(ref.reports.size()))) {
+    return ::testing::AssertionFailure()
+           << "the surface got " << ReadLines(dir + "/surface_reports.jsonl").size() << " of "
+           << ref.reports.size() << " reports; logs in " << dir;
+  }
+  const int exit_code = boards.procs.Wait(camera, 10.0);
+  if (exit_code != 0) return ::testing::AssertionFailure() << "etde-camera exited " << exit_code;
+  return ::testing::AssertionSuccess();
+}
+
 constexpr std::uint64_t kFrameBytes160x120 = 160 * 120 * 16;  // PointXYZI, 16 B per point
 
 TEST(Multihost, AcrossBoardsEqualsOffline) {
@@ -190,15 +209,7 @@ TEST(Multihost, AcrossBoardsEqualsOffline) {
         << "the surface monitor did not see every component; logs in " << dir;
     const LinkBytes onboard0 = lab.Bytes("pig-main", "onboard0");
     const LinkBytes tether0 = lab.Bytes("pig-main", "tether0");
-    const pid_t camera =
-        boards.Start("pig-main", "onboard", "etde-camera",
-                     {"--recording", ref.recording, "--wait-readers", "1"}, "camera.log");
-    ASSERT_TRUE(WaitFor(
-        [&] { return ReadLines(dir + "/surface_reports.jsonl").size() >= ref.reports.size(); },
-        30.0 + 0.1 * static_cast<double>(ref.reports.size())))
-        << "the surface got " << ReadLines(dir + "/surface_reports.jsonl").size() << " of "
-        << ref.reports.size() << " reports; logs in " << dir;
-    EXPECT_EQ(procs.Wait(camera, 10.0), 0);
+    ASSERT_TRUE(ReplayUntilSurfaceHasAll(boards, ref));
     const LinkBytes onboard1 = lab.Bytes("pig-main", "onboard0");
     const LinkBytes tether1 = lab.Bytes("pig-main", "tether0");
     procs.StopAll();
@@ -310,15 +321,7 @@ TEST(Multihost, SharedMemoryOnTheCameraBoardEqualsOffline) {
     boards.shm_host = "pig-main";
     ASSERT_TRUE(boards.StartAndWaitForSurface(30.0))
         << "the surface monitor did not see every component; logs in " << dir;
-    const pid_t camera =
-        boards.Start("pig-main", "onboard", "etde-camera",
-                     {"--recording", ref.recording, "--wait-readers", "1"}, "camera.log");
-    ASSERT_TRUE(WaitFor(
-        [&] { return ReadLines(dir + "/surface_reports.jsonl").size() >= ref.reports.size(); },
-        30.0 + 0.1 * static_cast<double>(ref.reports.size())))
-        << "the surface got " << ReadLines(dir + "/surface_reports.jsonl").size() << " of "
-        << ref.reports.size() << " reports; logs in " << dir;
-    EXPECT_EQ(procs.Wait(camera, 10.0), 0);
+    ASSERT_TRUE(ReplayUntilSurfaceHasAll(boards, ref));
     procs.StopAll();
     pids = boards.pids;
     EXPECT_EQ(lab.DownAndCheck(pids), "");
@@ -751,15 +754,7 @@ TEST(Multihost, SecuredAcrossBoardsNoPlaintextOnTheTether) {
     ASSERT_TRUE(boards.StartAndWaitForSurface(40.0))
         << "the secured surface monitor did not see every component; logs in " << dir;
     Sleep(2.0);  // authentication handshakes, then the report endpoints match
-    const pid_t camera =
-        boards.Start("pig-main", "onboard", "etde-camera",
-                     {"--recording", ref.recording, "--wait-readers", "1"}, "camera.log");
-    ASSERT_TRUE(WaitFor(
-        [&] { return ReadLines(dir + "/surface_reports.jsonl").size() >= ref.reports.size(); },
-        30.0 + 0.1 * static_cast<double>(ref.reports.size())))
-        << "the surface got " << ReadLines(dir + "/surface_reports.jsonl").size() << " of "
-        << ref.reports.size() << " reports; logs in " << dir;
-    EXPECT_EQ(procs.Wait(camera, 10.0), 0);
+    ASSERT_TRUE(ReplayUntilSurfaceHasAll(boards, ref));
     Sleep(1.5);  // at least one preview sample after the last report
     tether.Stop();
     onboard.Stop();

@@ -10,13 +10,18 @@
 //   monitor: the PIG never notices: no report missing or degraded, no on-board component
 //            leaves RUNNING; the restarted monitor receives reports; the killed one's report
 //            file is line-complete.
-// Every test also checks that nothing leaks: no process of its groups, no new /dev/shm entry,
-// nothing in its directory but the logs and JSON Lines it asked for; on shared memory
+// Every test also checks that nothing leaks: no process of its groups, no /dev/shm entry of its
+// own processes left behind (one created during the test that one of them had open or mapped,
+// or that carries one's pid in its name; other tests' and other users' entries, such as another
+// RouDi's iceoryx_mgmt, are not the test's), nothing in its directory but the logs and JSON
+// Lines it asked for; on shared memory
 // (ETDE_TEST_TRANSPORT=shm) also no RouDi chunk: once every process is stopped, each pool has
 // as many chunks in use as before the first one started (RouDi's introspection).
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <unistd.h>
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -48,6 +53,43 @@ std::set<std::string> ShmEntries() {
   return names;
 }
 
+// The /dev/shm entries process `pid` has open (/proc/PID/fd) or mapped (/proc/PID/maps) now;
+// an unlinked one ("... (deleted)") cannot be left behind and is not listed.
+std::set<std::string> ShmEntriesUsedBy(pid_t pid) {
+  std::set<std::string> used;
+  const auto add = [&](const std::string& path) {
+    if (path.rfind("/dev/shm/", 0) == 0 && path.find(" (deleted)") == std::string::npos)
+      used.insert(path);
+  };
+  const std::string proc = "/proc/" + std::to_string(pid);
+  std::error_code ec;
+  for (const auto& fd : fs::directory_iterator(proc + "/fd", ec)) {
+    std::error_code link_ec;
+    add(fs::read_symlink(fd.path(), link_ec).string());
+  }
+  std::ifstream maps(proc + "/maps");
+  std::string line;
+  while (std::getline(maps, line)) {
+    const std::size_t at = line.find("/dev/shm/");
+    if (at != std::string::npos) add(line.substr(at));
+  }
+  return used;
+}
+
+// Whether `entry`'s name holds `pid` as a whole number (iceoryx_rt_1234_5678 holds 1234).
+bool NamesPid(const std::string& entry, pid_t pid) {
+  const std::string name = fs::path(entry).filename().string();
+  const std::string digits = std::to_string(pid);
+  for (std::size_t at = name.find(digits); at != std::string::npos;
+       at = name.find(digits, at + 1)) {
+    const std::size_t end = at + digits.size();
+    const bool starts = at == 0 || !std::isdigit(static_cast<unsigned char>(name[at - 1]));
+    const bool ends = end == name.size() || !std::isdigit(static_cast<unsigned char>(name[end]));
+    if (starts && ends) return true;
+  }
+  return false;
+}
+
 // The running pipeline (camera, ETDE, EDE, TDE, monitor) in a test's own domain and directory,
 // and the observer's view of it, including the frames on etde/frame (for the camera's restart).
 class KillTest : public ::testing::Test {
@@ -65,9 +107,9 @@ class KillTest : public ::testing::Test {
     observer_ = std::make_unique<Observer>(domain_->domain, kPeriod);
     if (observer_->participant().transport().shared_memory) pools_before_ = ReadRoudiPools(3.0);
     frame_reader_ = observer_->participant().CreateReader(Topic::kFrame);
-    pids_["pose"] = procs_.Start("etde-pose", {}, dir_ + "/pose.log");
-    pids_["elbow"] = procs_.Start("etde-elbow", {}, dir_ + "/elbow.log");
-    pids_["tee"] = procs_.Start("etde-tee", {}, dir_ + "/tee.log");
+    pids_["pose"] = Track(procs_.Start("etde-pose", {}, dir_ + "/pose.log"));
+    pids_["elbow"] = Track(procs_.Start("etde-elbow", {}, dir_ + "/elbow.log"));
+    pids_["tee"] = Track(procs_.Start("etde-tee", {}, dir_ + "/tee.log"));
     pids_["monitor"] = StartMonitor("monitor");
     ASSERT_TRUE(PumpUntil(
         [&] {
@@ -85,16 +127,24 @@ class KillTest : public ::testing::Test {
   }
 
   void TearDown() override {
-    procs_.StopAll();
+    StopAll();
     if (!pools_before_.empty()) ExpectNoChunkLeft();
     observer_.reset();
     for (pid_t pid : started_) {
       EXPECT_NE(::kill(-pid, 0), 0) << "process group " << pid << " still exists";
     }
-    std::vector<std::string> leaked_shm;
-    for (const std::string& e : ShmEntries())
-      if (!shm_before_.count(e)) leaked_shm.push_back(e);
-    EXPECT_TRUE(leaked_shm.empty()) << "new /dev/shm entry: " << leaked_shm.front();
+    // A new entry is this test's leak when one of its processes used it or named it after
+    // itself; any other new entry belongs to something else on the machine (said, not failed).
+    std::string leaked, foreign;
+    for (const std::string& e : ShmEntries()) {
+      if (shm_before_.count(e)) continue;
+      bool own = shm_used_.count(e) > 0;
+      for (pid_t pid : started_) own = own || NamesPid(e, pid);
+      (own ? leaked : foreign) += " " + e;
+    }
+    EXPECT_TRUE(leaked.empty()) << "left behind in /dev/shm by this test's processes:" << leaked;
+    if (!foreign.empty())
+      std::printf("new in /dev/shm, not this test's processes' (ignored):%s\n", foreign.c_str());
     for (const auto& e : fs::directory_iterator(dir_)) {
       const std::string ext = e.path().extension().string();
       EXPECT_TRUE(e.is_regular_file() && (ext == ".log" || ext == ".jsonl"))
@@ -155,8 +205,22 @@ class KillTest : public ::testing::Test {
     started_.push_back(pid);
     return pid;
   }
+  // Adds what the running processes have in /dev/shm to shm_used_: sampled while pumping, and
+  // before any process is killed or stopped (a killed one cannot say afterwards).
+  void NoteShmUse() {
+    for (pid_t pid : started_) {
+      if (!procs_.Running(pid)) continue;
+      for (const std::string& e : ShmEntriesUsedBy(pid)) shm_used_.insert(e);
+    }
+    shm_noted_ns_ = Observer::Now();
+  }
+  void StopAll() {
+    NoteShmUse();
+    procs_.StopAll();
+  }
   // SIGKILL, and the kill time.
   std::int64_t Kill(const std::string& component) {
+    NoteShmUse();
     const std::int64_t t = Observer::Now();
     procs_.Kill(pids_[component], SIGKILL);
     EXPECT_EQ(procs_.Wait(pids_[component], 5.0), 128 + SIGKILL);
@@ -166,6 +230,7 @@ class KillTest : public ::testing::Test {
   void Pump(double seconds) {
     const std::int64_t until = Observer::Now() + static_cast<std::int64_t>(seconds * 1e9);
     do {
+      if (Observer::Now() - shm_noted_ns_ > 250'000'000) NoteShmUse();
       observer_->Pump(0.01);
       dds_sample_info_t info;
       while (TakeNext(frame_reader_, &frame_msg_, info)) {
@@ -259,6 +324,8 @@ class KillTest : public ::testing::Test {
   std::unique_ptr<TestDomain> domain_;
   std::string dir_;
   std::set<std::string> shm_before_;
+  std::set<std::string> shm_used_;  // the /dev/shm entries this test's processes had open or mapped
+  std::int64_t shm_noted_ns_ = 0;
   std::vector<RoudiPool> pools_before_;  // on shared memory: RouDi's pools before any process
   std::unique_ptr<Observer> observer_;
   ProcessGroup procs_;
@@ -386,7 +453,7 @@ TEST_F(KillTest, Monitor) {
     EXPECT_EQ(h.state, etde_msg_STATE_RUNNING) << h.component << ": " << h.detail;
   }
   // The restarted monitor receives reports; the killed one's file holds whole lines only.
-  procs_.StopAll();
+  StopAll();
   std::ifstream again(dir_ + "/monitor2-reports.jsonl");
   std::string line;
   int lines = 0;

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -96,6 +97,34 @@ void WaitUntilNoRoudi() {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }
+
+// The UDP ports bound in this network namespace (/proc/net/udp, udp6: "sl local:PORT ...").
+std::set<int> BoundUdpPorts() {
+  std::set<int> ports;
+  for (const char* table : {"/proc/net/udp", "/proc/net/udp6"}) {
+    std::ifstream in(table);
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) {
+      std::istringstream fields(line);
+      std::string slot, local;
+      fields >> slot >> local;
+      const std::size_t colon = local.rfind(':');
+      if (colon != std::string::npos) ports.insert(std::stoi(local.substr(colon + 1), nullptr, 16));
+    }
+  }
+  return ports;
+}
+
+// Whether a participant of `domain` runs on this machine: one of the unicast discovery ports of
+// participant indices 0..31 is bound (Cyclone's default port mapping, 7400 + 250 d + 10 + 2 i;
+// the loopback profile's MaxAutoParticipantIndex is 32). Another engineer's or CI job's test,
+// bench or soak in the same domain would be heard as this test's own pipeline.
+bool DomainInUse(int domain, const std::set<int>& bound) {
+  for (int index = 0; index < 32; ++index)
+    if (bound.count(7400 + 250 * domain + 10 + 2 * index)) return true;
+  return false;
+}
 }  // namespace
 
 Roudi::Roudi(const std::string& config, const std::string& log) {
@@ -133,9 +162,12 @@ const char* ToString(Transport t) {
 }
 
 TestDomain::TestDomain(const std::string& test_name) : transport(TestTransport()) {
-  // Distinct per test name and per run: tests never hear each other (or a parallel build's).
+  // Distinct per test name and per run, and none that something else on the machine uses now
+  // (the next free one): tests never hear each other, a parallel build's or a running soak.
   const std::size_t h = std::hash<std::string>{}(test_name + std::to_string(getpid()));
+  const std::set<int> bound = BoundUdpPorts();
   domain = 1 + static_cast<int>(h % 230);
+  for (int k = 0; k < 230 && DomainInUse(domain, bound); ++k) domain = 1 + domain % 230;
   config = ChooseLoopbackConfig(SourceDir() + "/deploy");
   if (!config.warning.empty()) std::fprintf(stderr, "warning: %s\n", config.warning.c_str());
   std::string uri = config.uri;

@@ -77,7 +77,7 @@ enum class Transport { kUdp, kShm, kShmNoRoudi };
 Transport TestTransport();
 const char* ToString(Transport t);
 
-// A domain id in 1..230 derived from the test's name (distinct tests, distinct domains), and
+// A domain id in 1..230 derived from the test's name and pid and not in use on the machine, and
 // the environment (CYCLONEDDS_URI, ETDE_DOMAIN) set for this process and its children; on a
 // shared-memory transport also the RouDi (before any participant) and a Cyclone trace of the
 // "shm" category per process in `trace_dir` (cyclone-PID.log), which says which readers and

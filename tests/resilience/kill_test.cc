@@ -222,6 +222,7 @@ class KillTest : public ::testing::Test {
   std::int64_t Kill(const std::string& component) {
     NoteShmUse();
     const std::int64_t t = Observer::Now();
+    kill_realtime_ns_ = RealtimeNs();
     procs_.Kill(pids_[component], SIGKILL);
     EXPECT_EQ(procs_.Wait(pids_[component], 5.0), 128 + SIGKILL);
     return t;
@@ -280,29 +281,45 @@ class KillTest : public ::testing::Test {
     const std::size_t health_before = observer_->health.size();
     const std::int64_t t_kill = Kill(component);
     Pump(2.0);
+    // The reports of the frames the camera published after the kill: the killed process cannot
+    // have answered those. (Not by arrival: a report of an earlier frame that the killed process
+    // answered in time can arrive later, held for the other path's estimate or read late by
+    // this observer, which runs at normal priority beside the real-time components.)
     std::size_t after = 0, degraded = 0;
+    std::string not_degraded;  // the first report that is not as it must be
     for (const auto& r : observer_->reports) {
-      if (r.received_mono_ns <= t_kill + static_cast<std::int64_t>(2 * kPeriod * 1e9)) continue;
+      if (r.publish_ns <= kill_realtime_ns_) continue;
       ++after;
       const bool this_missing = elbow ? !r.report.elbow : !r.report.tee;
       const bool other_present = elbow ? r.report.tee.has_value() : r.report.elbow.has_value();
-      degraded += r.report.degraded && this_missing && other_present;
+      const bool as_expected = r.report.degraded && this_missing && other_present;
+      degraded += as_expected;
+      if (!as_expected && not_degraded.empty()) {
+        not_degraded = "frame " + std::to_string(r.report.frame_index) + " (published " +
+                       std::to_string((r.publish_ns - kill_realtime_ns_) / 1'000'000) +
+                       " ms after the kill): degraded " + std::to_string(r.report.degraded) +
+                       ", elbow " + std::to_string(r.report.elbow.has_value()) + ", tee " +
+                       std::to_string(r.report.tee.has_value());
+      }
     }
     EXPECT_GE(after, 10u) << "ETDE stopped publishing without " << component;
-    EXPECT_EQ(degraded, after) << "reports after the kill must be degraded, without " << component;
+    EXPECT_EQ(degraded, after) << "reports of frames after the kill must be degraded, without "
+                               << component << "; " << not_degraded;
 
     // Health shows the loss within one deadline of the estimates topic.
     const double deadline_s =
         DeadlineSeconds(elbow ? Topic::kElbowEstimate : Topic::kTeeEstimate, kPeriod);
+    // Judged by the sample's own stamp (when ETDE published it), not by when this observer,
+    // at normal priority beside the real-time components, got round to reading it.
     std::int64_t t_health = 0;
     for (std::size_t i = health_before; i < observer_->health.size() && t_health == 0; ++i) {
       const auto& h = observer_->health[i];
       if (std::string(h.health.component) == "pose" && h.health.state == etde_msg_STATE_DEGRADED)
-        t_health = h.received_mono_ns;
+        t_health = h.health.stamp_ns - kill_realtime_ns_ + t_kill;
     }
     ASSERT_NE(t_health, 0) << "pose never reported DEGRADED";
     EXPECT_LE(Seconds(t_health - t_kill), deadline_s)
-        << "health showed the loss " << (t_health - t_kill) * 1e-6 << " ms after the kill";
+        << "ETDE published DEGRADED " << (t_health - t_kill) * 1e-6 << " ms after the kill";
     EXPECT_GT(observer_->LatestHealth("pose")->degraded_reports, 0u);
 
     const std::int64_t t_restart = Observer::Now();
@@ -326,6 +343,7 @@ class KillTest : public ::testing::Test {
   std::set<std::string> shm_before_;
   std::set<std::string> shm_used_;  // the /dev/shm entries this test's processes had open or mapped
   std::int64_t shm_noted_ns_ = 0;
+  std::int64_t kill_realtime_ns_ = 0;    // CLOCK_REALTIME of the last kill (frames' publish_ns)
   std::vector<RoudiPool> pools_before_;  // on shared memory: RouDi's pools before any process
   std::unique_ptr<Observer> observer_;
   ProcessGroup procs_;

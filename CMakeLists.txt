@@ -56,6 +56,12 @@ if(ETDE_SANITIZE)
   add_compile_options(-fsanitize=${ETDE_SANITIZE} -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${ETDE_SANITIZE})
+  # gcc 12 at -O1 with ASan warns maybe-uninitialized inside libstdc++'s <regex> (std::function
+  # in _NFA::_M_insert_alt, from tools/deploy/src/hosts.cc): a false positive gcc's manual
+  # expects with -fsanitize=address; with -Werror it stopped the suite's build at step 76.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 # libFuzzer targets (tests/fuzz; clang only, its own build directory: tools/etde fuzz). Every
 # target is instrumented for coverage; the fuzzers themselves link libFuzzer's main.

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -96,6 +97,7 @@ void WaitUntilNoRoudi() {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }
+
 }  // namespace
 
 Roudi::Roudi(const std::string& config, const std::string& log) {

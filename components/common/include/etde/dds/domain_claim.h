@@ -2,9 +2,10 @@
 // side by side (several engineers, ctest -j, a soak beside a test run); two of them in the same
 // domain hear each other's frames and reports, so an id picked at random or from a hash is not
 // enough. An id is claimed with an exclusive flock(2) on /tmp/etde-domains/<id>.lock (network
-// namespaces share /tmp, so the claim holds across the multi-host labs too). The kernel drops the
-// lock with the process, so a killed test never keeps an id taken; tools/demo/run-demo claims its
-// id the same way with flock(1).
+// namespaces share /tmp, so the claim holds across the multi-host labs too); an id whose Cyclone
+// discovery ports are bound (a participant started without a claim) is skipped. The kernel drops
+// the lock with the process, so a killed test never keeps an id taken; tools/demo/run-demo claims
+// its id the same way with flock(1).
 #pragma once
 
 #include <string>
@@ -18,8 +19,9 @@ class DomainClaim {
   static constexpr int kFirst = 1;
   static constexpr int kLast = 230;
 
-  // Claims `preferred` (in kFirst..kLast), or the next free id after it, cycling; `lock_dir`
-  // holds the lock files. Throws DdsError when every id is taken.
+  // Claims `preferred` (in kFirst..kLast), or the next free id after it, cycling, skipping ids
+  // with a participant running; `lock_dir` holds the lock files. Throws DdsError when every id is
+  // taken.
   explicit DomainClaim(int preferred, const std::string& lock_dir = "/tmp/etde-domains");
   ~DomainClaim();
   DomainClaim(const DomainClaim&) = delete;

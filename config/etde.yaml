@@ -133,6 +133,8 @@ tee:
   min_points_per_band: 3
   # θ_T: run_mean (weighted mean over the bright run) or peak_point (the paper) [one of: run_mean peak_point]
   direction_feature: run_mean
+  # r_B: along_ray_fit (circumcircle refined on the branch wall) or circumcircle (the paper) [one of: along_ray_fit circumcircle]
+  radius_feature: along_ray_fit
   # outer outliers this near bands.etde_far_m mean the branch is cut off: unknown [0..1 m]
   cut_margin_m: 0.01
 

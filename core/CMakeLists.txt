@@ -3,6 +3,7 @@ add_library(etde_core
   src/params.cc
   src/pipe_geometry.cc
   src/band_sampling.cc
+  src/branch_fit.cc
   src/elliptic_cylinder.cc
   src/initial_cylinder.cc
   src/cylinder_fitter.cc

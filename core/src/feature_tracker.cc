@@ -117,21 +117,34 @@ bool FeatureTracker::Inside(const Slot& slot, double odometer_m) const {
   return slot.start.known && PredictedDistance(slot, odometer_m) < p_.min_update_distance_m;
 }
 
+// The extent the track assumes for its feature along X_S from its start: the tracked length,
+// else a quarter turn of an elbow of known radius, else 0 (as the closing rule).
+double FeatureTracker::Extent(const Slot& slot) const {
+  if (slot.length.known) return slot.length.x;
+  if (slot.radius.known && slot.track.kind == TrackKind::kElbow)
+    return slot.radius.x * std::numbers::pi / 2.0;
+  return 0.0;
+}
+
 int FeatureTracker::Associate(const Measurement& m) const {
   int best = -1;
   double best_d2 = 0.0;
+  // Detections gated out of every track whose start still lies within a track's own extent:
+  // two features of a kind cannot overlap (a second tee's opening starts at or past the first
+  // one's E_T, a second elbow at or past the first one's end), so such a detection is that
+  // feature with an outlying Δx, not a new one. It goes to the track (whose fusion gates then
+  // reject the outlying parameter) instead of opening a second track that would take the
+  // feature's next detections (issue 11: one tee showed as a confirmed and tentative tracks).
+  int overlapping = -1;
+  double overlapping_nu = 0.0;
   for (int i = 0; i < kMaxTracks; ++i) {
     const Slot& s = slots_[static_cast<std::size_t>(i)];
     if (!s.used || s.track.kind != m.kind) continue;
     // The camera is at or inside this feature: whatever is detected of its kind is this one seen
     // from too near (not fused), unless it lies clearly beyond the feature's assumed end.
     if (Inside(s, m.odometer_m)) {
-      const double end = s.length.known ? s.length.x
-                         : s.radius.known && m.kind == TrackKind::kElbow
-                             ? s.radius.x * std::numbers::pi / 2.0
-                             : 0.0;
       const double pred = PredictedDistance(s, m.odometer_m);
-      if (!m.distance || *m.distance < pred + end + p_.close_margin_m) return i;
+      if (!m.distance || *m.distance < pred + Extent(s) + p_.close_margin_m) return i;
       continue;
     }
     // The Mahalanobis distance of the detection's Δx to the track's prediction, gated. Without
@@ -145,7 +158,13 @@ int FeatureTracker::Associate(const Measurement& m) const {
       const double sigma = SigmaOf(m, kDistance, *m.distance, 1.0);
       const double floor = FloorOf(p_, m.kind, kDistance, 1.0);
       d2 = nu * nu / (s.start.p + floor * floor + sigma * sigma);
-      if (d2 > gate_) continue;
+      if (d2 > gate_) {
+        if (std::abs(nu) < Extent(s) && (overlapping < 0 || std::abs(nu) < overlapping_nu)) {
+          overlapping = i;
+          overlapping_nu = std::abs(nu);
+        }
+        continue;
+      }
     } else if (m.theta && s.theta.known) {
       const double nu = WrapAngle(*m.theta - s.theta.x);
       const double d = m.distance ? *m.distance : PredictedDistance(s, m.odometer_m);
@@ -158,7 +177,7 @@ int FeatureTracker::Associate(const Measurement& m) const {
       best_d2 = d2;
     }
   }
-  return best;
+  return best >= 0 ? best : overlapping;
 }
 
 void FeatureTracker::Fuse(Slot& slot, const Measurement& m) {
@@ -240,11 +259,7 @@ void FeatureTracker::Retire(double odometer_m) {
       continue;
     }
     if (s.start.known) {
-      const double end = s.length.known ? s.length.x
-                         : s.radius.known && t.kind == TrackKind::kElbow
-                             ? s.radius.x * std::numbers::pi / 2.0
-                             : 0.0;
-      if (PredictedDistance(s, odometer_m) < -(end + p_.close_margin_m))
+      if (PredictedDistance(s, odometer_m) < -(Extent(s) + p_.close_margin_m))
         t.status = TrackStatus::kClosed;
     } else if (unseen > p_.lost_after_m) {
       t.status = TrackStatus::kClosed;

@@ -121,6 +121,9 @@ void Visit(TeeParams& p, ParamVisitor& v) {
             "points for an occupied C-band (after skipping)");
   v.Enumeration("direction_feature", p.direction_feature, kTeeDirectionFeatureNames,
                 "θ_T: run_mean (weighted mean over the bright run) or peak_point (the paper)");
+  v.Enumeration("radius_feature", p.radius_feature, kTeeRadiusFeatureNames,
+                "r_B: along_ray_fit (circumcircle refined on the branch wall) or circumcircle "
+                "(the paper)");
   v.Real("cut_margin_m", p.cut_margin_m, 0.0, 1.0, "m",
          "outer outliers this near bands.etde_far_m mean the branch is cut off: unknown");
 }

@@ -6,12 +6,14 @@
 // while that wall is inside the ETDE band; once it is cut off at the band's far end the
 // brightest points sit at the cut. We take E_T = x_c + r_B from the circumcentre of the same
 // three points instead: identical to the paper's E_T for ψ = 0, and still right when the far
-// wall is cut off. Hence O_T = E_T − 2 r_B = x_c − r_B, Δx_T = x(O_T), l_T = 2 r_B.
+// wall is cut off. Hence O_T = E_T − 2 r_B = x_c − r_B, Δx_T = x(O_T), l_T = 2 r_B. With the
+// along-ray fit (tee.radius_feature, default) x_c and r_B are the fitted cylinder's.
 #include "etde/tee_estimator.h"
 
 #include <algorithm>
 #include <cmath>
 
+#include "etde/branch_fit.h"
 #include "etde/circumcircle.h"
 #include "etde/wall_model.h"
 
@@ -88,17 +90,23 @@ const TeeEstimate& TeeEstimator::Process(const TeeWorkItem& item) {
   // §4.4.2: farthest points of the brightest band and of those two bands, projected on the
   // X_T–Z_T plane; r_B is their circumradius.
   const double c = std::cos(theta), s = std::sin(theta);
-  const std::optional<Circle2d> circle = Circumcircle(ProjectXZ(bands_[*first].farthest, c, s),
-                                                      ProjectXZ(bands_[*lower].farthest, c, s),
-                                                      ProjectXZ(bands_[*upper].farthest, c, s));
+  std::optional<Circle2d> circle = Circumcircle(ProjectXZ(bands_[*first].farthest, c, s),
+                                                ProjectXZ(bands_[*lower].farthest, c, s),
+                                                ProjectXZ(bands_[*upper].farthest, c, s));
   if (!circle) return result_;
   // §4.4.3 (see the note at the top): E_T = x_c + r_B, O_T = E_T − 2 r_B. A far wall beyond the
   // band's end means the brightest band was not on it (the branch is cut off): unknown.
   const double end_x = circle->centre.x() + circle->radius;
   if (end_x > params_.bands.etde_far_m) return result_;
+  // r_B refined on the branch wall by the along-ray fit (etde/branch_fit.h); where that fit has
+  // too few points or does not converge, the circumcircle stands.
+  if (params_.tee.radius_feature == TeeRadiusFeature::kAlongRayFit) {
+    if (const auto fit = FitBranchAlongRay(item.points, bands_, *lower, *upper, theta, *circle, {}))
+      circle = fit;
+  }
   result_.theta = theta;
   result_.radius = circle->radius;
-  result_.distance = end_x - 2.0 * circle->radius;
+  result_.distance = circle->centre.x() - circle->radius;
   result_.length = 2.0 * circle->radius;
   return result_;
 }

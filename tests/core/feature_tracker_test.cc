@@ -371,6 +371,53 @@ TEST(FeatureTracker, TwoFeaturesTwoTracksInOrderOfId) {
   EXPECT_EQ(Find(out, 1)->detections, 1);
 }
 
+// One tee, one track: the approach of `etde-offline` on the simulated prototype's equal tee with
+// the circumcircle r_B (odometer, per-frame Δx_T; O_T at 13.336 m), calibrated σ model. At
+// 12.451 m the frame's Δx_T is 25 mm short, beyond the gate of the track, whose σ is 4 mm by
+// then: it opened a second tee track, which then took the tee's next detections.
+TEST(FeatureTracker, OneTeeOneTrackThroughAnOutlyingDistance) {
+  const Params params;  // the calibration
+  FeatureTracker tracker(params);
+  const double odometer[] = {11.852, 11.9,   11.95, 11.997, 12.05,  12.1,   12.152, 12.201,
+                             12.25,  12.299, 12.35, 12.4,   12.451, 12.496, 12.551};
+  const double distance[] = {1.508, 1.43,  1.388, 1.35, 1.27, 1.248, 1.188, 1.139,
+                             1.088, 1.038, 0.988, 0.93, 0.86, 0.827, 0.781};
+  std::uint64_t k = 0;
+  for (double odo = 11.0; odo < 11.85; odo += 0.05) tracker.Update(Straight(k++, odo));
+  int outliers = 0;
+  for (std::size_t i = 0; i < std::size(odometer); ++i) {
+    const double truth = 13.336 - odometer[i];
+    outliers += std::abs(distance[i] - truth) > 0.02;
+    const FeatureTracks& out = tracker.Update(TeeFrame(k++, odometer[i], 0.0, 0.242, distance[i]));
+    ASSERT_EQ(out.count, 1) << "at odometer " << odometer[i];
+  }
+  // Beyond 20 mm: the first frame (wide σ, fused) and the one the test is about.
+  EXPECT_EQ(outliers, 2);
+  const FeatureTracks* out = nullptr;
+  for (double odo = 12.6; odo < 13.0; odo += 0.05) out = &tracker.Update(Straight(k++, odo));
+  ASSERT_EQ(out->count, 1);
+  const FeatureTrack& t = out->tracks[0];
+  EXPECT_EQ(t.id, 1u);
+  EXPECT_EQ(t.status, TrackStatus::kConfirmed);
+  EXPECT_EQ(t.detections, static_cast<int>(std::size(odometer)));
+  EXPECT_EQ(t.distance.rejected, 1);  // the outlying Δx_T is associated, not fused
+  EXPECT_NEAR(t.distance.value, 13.336 - out->odometer_m, 0.01);
+}
+
+// The overlap rule does not merge distinct tees: a second tee whose O_T lies beyond the first
+// one's E_T (O_T + 2 r_B) is a track of its own.
+TEST(FeatureTracker, SecondTeeBeyondTheFirstOnesExtentIsItsOwnTrack) {
+  Params params = TestParams();
+  params.tracker.confirm_detections = 1;
+  FeatureTracker tracker(params);
+  for (int k = 0; k < 5; ++k) tracker.Update(TeeFrame(k, 0.05 * k, 0.0, 0.15, 1.5 - 0.05 * k));
+  // The first tee's O_T at 1.5 m on the odometer, E_T at 1.8 m; the second's O_T at 1.85 m.
+  const FeatureTracks& out = tracker.Update(TeeFrame(5, 0.25, 0.0, 0.15, 1.6));
+  ASSERT_EQ(out.count, 2);
+  EXPECT_NEAR(Find(out, 1)->distance.value, 1.25, 1e-9);
+  EXPECT_NEAR(Find(out, 2)->distance.value, 1.6, 1e-9);
+}
+
 TEST(FeatureTracker, DistanceUnknownDetectionsJoinTheTrackAndInitialiseLater) {
   const Params params = TestParams();
   FeatureTracker tracker(params);

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
 
+#include "etde/branch_fit.h"
 #include "etde/circumcircle.h"
 #include "etde/tee_estimator.h"
 #include "support/feature_clouds.h"
@@ -19,9 +21,11 @@ double AngleDiff(double a, double b) {
   return std::remainder(a - b, 2.0 * std::numbers::pi);
 }
 
-TeeWorkItem Render(const TeeGeometry& g, const Params& params) {
+TeeWorkItem Render(const TeeGeometry& g, const Params& params, double range_sigma_m = 0.0,
+                   std::uint64_t seed = 1) {
   Frame frame;
-  test::RenderScene(test::MakeTeeScene(g), params.camera, test::AxisPose(g.main_radius), frame);
+  test::RenderScene(test::MakeTeeScene(g), params.camera, test::AxisPose(g.main_radius), frame,
+                    range_sigma_m, seed);
   ElbowWorkItem elbow;
   TeeWorkItem tee;
   test::MakeWorkItems(frame, test::CircularSection(g.main_radius), params, elbow, tee);
@@ -176,6 +180,108 @@ TEST(TeeEstimator, ASingleOccupiedBandIsDetectedButNotEstimated) {
   EXPECT_FALSE(e.radius);
   EXPECT_FALSE(e.distance);
   EXPECT_FALSE(e.length);
+}
+
+// r_B under range noise on ray-cast tees: the paper's circumcircle against the along-ray fit of
+// the branch cylinder (etde/branch_fit.h) on the same frames, θ_T every 30° and O_T at 1.0, 1.2
+// and 1.4 m, N_p = 8, 4 mm of Gaussian range noise. The truth is the scene's r_B.
+struct RadiusErrors {
+  double sum_signed = 0.0;        // %
+  double sum_abs = 0.0;           // %
+  double sum_abs_distance = 0.0;  // mm
+  int known = 0;
+  double mean_signed() const { return known > 0 ? sum_signed / known : NAN; }
+  double mean_abs() const { return known > 0 ? sum_abs / known : NAN; }
+  double mean_abs_distance() const { return known > 0 ? sum_abs_distance / known : NAN; }
+  void Add(const TeeEstimate& e, double truth, double truth_distance) {
+    if (!e.radius || !e.distance) return;
+    sum_abs_distance += 1e3 * std::abs(*e.distance - truth_distance);
+    const double rel = 100.0 * (*e.radius - truth) / truth;
+    sum_signed += rel;
+    sum_abs += std::abs(rel);
+    ++known;
+  }
+};
+
+void ExpectAlongRayFitUnbiasedUnderNoise(double branch_radius) {
+  Params paper_params;
+  paper_params.tee.radius_feature = TeeRadiusFeature::kCircumcircle;
+  Params fit_params;
+  fit_params.tee.radius_feature = TeeRadiusFeature::kAlongRayFit;
+  TeeEstimator paper_tde(paper_params), fit_tde(fit_params);
+  RadiusErrors paper, fit;
+  int frames = 0;
+  std::uint64_t seed = 1;
+  for (double theta_deg = -165.0; theta_deg < 180.0; theta_deg += 30.0) {
+    for (const double start : {1.0, 1.2, 1.4}) {
+      TeeGeometry g;
+      g.branch_radius = branch_radius;
+      g.theta = DegToRad(theta_deg);
+      g.start_x = start;
+      const TeeWorkItem item = Render(g, fit_params, 0.004, seed++);
+      paper.Add(paper_tde.Process(item), branch_radius, start);
+      fit.Add(fit_tde.Process(item), branch_radius, start);
+      ++frames;
+    }
+  }
+  std::printf(
+      "[tee r_B %.3f m, 4 mm noise, %d frames] circumcircle: r_B mean %+.3f %% |e| %.3f %%, dx_T "
+      "|e| %.2f mm (%d known) | along-ray fit: r_B mean %+.3f %% |e| %.3f %%, dx_T |e| %.2f mm (%d "
+      "known)\n",
+      branch_radius, frames, paper.mean_signed(), paper.mean_abs(), paper.mean_abs_distance(),
+      paper.known, fit.mean_signed(), fit.mean_abs(), fit.mean_abs_distance(), fit.known);
+  EXPECT_EQ(fit.known, frames);
+  EXPECT_EQ(paper.known, frames);
+  // Scatter: well below the circumcircle's.
+  EXPECT_LT(fit.mean_abs(), 0.5 * paper.mean_abs());
+  // Bias: the mean error within 3 standard errors of 0 (σ ≈ 1.25 × mean |e| for a normal).
+  EXPECT_LT(std::abs(fit.mean_signed()), 3.0 * 1.25 * fit.mean_abs() / std::sqrt(fit.known));
+}
+
+TEST(TeeEstimator, AlongRayFitUnbiasedUnderRangeNoiseEqualTee) {
+  ExpectAlongRayFitUnbiasedUnderNoise(0.2421);
+}
+TEST(TeeEstimator, AlongRayFitUnbiasedUnderRangeNoiseReducingTee) {
+  ExpectAlongRayFitUnbiasedUnderNoise(0.15);
+}
+
+// The along-ray residual of a point on the branch cylinder is 0 at its exit range, equals the
+// range error along the ray, and its derivatives match central differences.
+TEST(BranchFit, AlongRayResidualAndItsDerivatives) {
+  const Circle2d cylinder{{1.6, 0.01}, 0.2};
+  // A point on the circle's far half, seen from the lens at the origin at a 3-D range of 1.9 m.
+  const double psi = DegToRad(20.0);
+  const Eigen::Vector2d on =
+      cylinder.centre + cylinder.radius * Eigen::Vector2d(std::cos(psi), std::sin(psi));
+  // (x, w)/t is the projection of the unit ray; its third component runs along b.
+  const double t = 1.9;
+  BranchResidual at;
+  ASSERT_TRUE(BranchRayResidual(on.x(), on.y(), t, cylinder, 1.5, at));
+  EXPECT_NEAR(at.residual, 0.0, 1e-12);
+  // 3 mm farther along the same ray: residual +3 mm.
+  BranchResidual far;
+  const double k = (t + 0.003) / t;
+  ASSERT_TRUE(BranchRayResidual(k * on.x(), k * on.y(), t + 0.003, cylinder, 1.5, far));
+  EXPECT_NEAR(far.residual, 0.003, 1e-12);
+  // Derivatives by x_c, w_c, r against central differences.
+  const double h = 1e-6;
+  for (int j = 0; j < 3; ++j) {
+    Circle2d plus = cylinder, minus = cylinder;
+    if (j < 2) {
+      plus.centre[j] += h;
+      minus.centre[j] -= h;
+    } else {
+      plus.radius += h;
+      minus.radius -= h;
+    }
+    BranchResidual rp, rm;
+    ASSERT_TRUE(BranchRayResidual(on.x(), on.y(), t, plus, 1.5, rp));
+    ASSERT_TRUE(BranchRayResidual(on.x(), on.y(), t, minus, 1.5, rm));
+    EXPECT_NEAR(at.jacobian[j], (rp.residual - rm.residual) / (2.0 * h), 1e-6) << "parameter " << j;
+  }
+  // A ray that misses the cylinder has no residual.
+  BranchResidual miss;
+  EXPECT_FALSE(BranchRayResidual(1.0, 0.5, 1.2, cylinder, 1.5, miss));
 }
 
 TEST(Circumcircle, KnownTriangles) {

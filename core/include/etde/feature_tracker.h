@@ -16,6 +16,9 @@
 //      a track of its kind predicts the camera at or inside that feature (Δx < tracker.
 //      min_update_distance_m, and before its end) belongs to that track and is not fused: from
 //      there the per-frame estimates look at a bend from inside and are not supported (issue 11).
+//      A detection gated out of every track but whose Δx puts the feature within a track's own
+//      extent (l, as in the closing rule) goes to that track: two features of a kind cannot
+//      overlap, so it is that feature with an outlying Δx (rejected by the fusion gate below).
 //      A detection no track takes opens a new, tentative track.
 //   3. Fusion, per parameter. Each known parameter z with its per-frame standard deviation σ(z)
 //      (below) passes a χ² gate (1 degree of freedom, tracker.gate_sigma) against the track's
@@ -148,6 +151,7 @@ class FeatureTracker {
   void Predict(Slot& slot, double odometer_m) const;
   double PredictedDistance(const Slot& slot, double odometer_m) const;
   bool Inside(const Slot& slot, double odometer_m) const;
+  double Extent(const Slot& slot) const;
   int Associate(const Measurement& m) const;
   void Fuse(Slot& slot, const Measurement& m);
   void Open(const Measurement& m);

@@ -160,11 +160,16 @@ struct ElbowParams {
 // (run_mean, default), or the paper's single highest-intensity point (peak_point).
 enum class TeeDirectionFeature { kRunMean = 0, kPeakPoint = 1 };
 constexpr std::string_view kTeeDirectionFeatureNames[] = {"run_mean", "peak_point"};
+// r_B (§4.4.2): the paper's circumcircle refined by the along-ray fit of the branch cylinder
+// (along_ray_fit, default; etde/branch_fit.h), or the circumcircle alone (circumcircle).
+enum class TeeRadiusFeature { kAlongRayFit = 0, kCircumcircle = 1 };
+constexpr std::string_view kTeeRadiusFeatureNames[] = {"along_ray_fit", "circumcircle"};
 
 struct TeeParams {
   double cband_width = DegToRad(5.0);  // δ_αT, Table 4
   int min_points_per_band = 3;         // an occupied C-band (after skipping)
   TeeDirectionFeature direction_feature = TeeDirectionFeature::kRunMean;
+  TeeRadiusFeature radius_feature = TeeRadiusFeature::kAlongRayFit;
   // The branch is cut off by the ETDE band's far end when at least an annulus threshold of
   // outer outliers lies within this of it: its far wall is then missing and θ_T, r_B, Δx_T
   // are unknown (detection stands).

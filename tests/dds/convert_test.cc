@@ -29,15 +29,9 @@ Frame MakeFrame(std::uint32_t w, std::uint32_t h) {
   return f;
 }
 
-TEST(Convert, FrameRoundTripIsBitExact) {
-  const Frame in = MakeFrame(8, 6);
-  etde_msg_PointCloudFrame msg{};
-  FrameToWire(in, "sim", 42, msg);
-  EXPECT_EQ(CheckFrame(msg), SampleCheck::kOk);
-  EXPECT_EQ(msg.xyzi._length, 4u * 48u);
-  EXPECT_FALSE(msg.xyzi._release);  // borrowed, never freed by Cyclone
-  Frame out;
-  WireToFrame(msg, out);
+// `out` is MakeFrame(8, 6)'s frame `in` back from the wire: the same points bit for bit, its
+// size and metadata.
+void ExpectMakeFrameBack(const Frame& in, const Frame& out) {
   ASSERT_EQ(out.points.size(), in.points.size());
   EXPECT_EQ(std::memcmp(out.points.data(), in.points.data(), in.points.size() * 16), 0);
   EXPECT_EQ(out.width, 8u);
@@ -47,6 +41,18 @@ TEST(Convert, FrameRoundTripIsBitExact) {
   EXPECT_TRUE(out.meta.has_stamp);
   EXPECT_EQ(out.meta.odometer_m, 4.25);
   EXPECT_EQ(out.meta.gravity, in.meta.gravity);
+}
+
+TEST(Convert, FrameRoundTripIsBitExact) {
+  const Frame in = MakeFrame(8, 6);
+  etde_msg_PointCloudFrame msg{};
+  FrameToWire(in, "sim", 42, msg);
+  EXPECT_EQ(CheckFrame(msg), SampleCheck::kOk);
+  EXPECT_EQ(msg.xyzi._length, 4u * 48u);
+  EXPECT_FALSE(msg.xyzi._release);  // borrowed, never freed by Cyclone
+  Frame out;
+  WireToFrame(msg, out);
+  ExpectMakeFrameBack(in, out);
 }
 
 // The fixed-size shared-memory frame (etde/frame/shm) gives core the same frame, and a header
@@ -63,14 +69,7 @@ TEST(Convert, ShmFrameRoundTripIsBitExactAndBounded) {
   EXPECT_EQ(CheckFrame(view), SampleCheck::kOk);
   Frame out;
   WireToFrame(view, out);
-  ASSERT_EQ(out.points.size(), in.points.size());
-  EXPECT_EQ(std::memcmp(out.points.data(), in.points.data(), in.points.size() * 16), 0);
-  EXPECT_EQ(out.width, 8u);
-  EXPECT_EQ(out.height, 6u);
-  EXPECT_EQ(out.meta.index, 17u);
-  EXPECT_EQ(out.meta.stamp_ns, 123456789);
-  EXPECT_EQ(out.meta.odometer_m, 4.25);
-  EXPECT_EQ(out.meta.gravity, in.meta.gravity);
+  ExpectMakeFrameBack(in, out);
 
   EXPECT_TRUE(FitsShmFrame(MakeFrame(640, 480)));
   EXPECT_FALSE(FitsShmFrame(MakeFrame(641, 480)));
